@@ -1,0 +1,23 @@
+# sphdrp::core — kernels, lattices, operator symbols, deviating points, sweeps.
+add_library(sphdrp_core
+  sphdrp/kernels/kernel.cpp
+  sphdrp/kernels/kernel_file.cpp
+  sphdrp/lattice/lattice.cpp
+  sphdrp/dispersion/stencil.cpp
+  sphdrp/dispersion/gradient_operator.cpp
+  sphdrp/dispersion/modified_wavenumber.cpp
+  sphdrp/dispersion/deviating_point.cpp
+  sphdrp/dispersion/sweep.cpp
+)
+add_library(sphdrp::core ALIAS sphdrp_core)
+target_compile_features(sphdrp_core PUBLIC cxx_std_20)
+target_include_directories(sphdrp_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include>)
+# fmt is PRIVATE (messages are formatted inside the library); GSL is PRIVATE (the Brent root
+# finder lives in a .cpp and no GSL type reaches a public header); nlohmann_json is PRIVATE
+# (kernel files are parsed inside); Threads is PUBLIC because sweep() spawns std::threads
+# whose symbols the consumer's link must resolve.
+target_link_libraries(sphdrp_core
+  PUBLIC Threads::Threads
+  PRIVATE fmt::fmt PkgConfig::GSL nlohmann_json::nlohmann_json sphdrp_warnings)

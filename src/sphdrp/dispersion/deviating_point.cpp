@@ -1,0 +1,231 @@
+#include "sphdrp/dispersion/deviating_point.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+
+namespace sphdrp {
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+struct ScanPoint {
+  double value; // criterion value c(x)
+  double slope; // c'(x)
+};
+
+ScanPoint evaluate(const ModifiedWavenumber& mw, Criterion c, double x) {
+  switch (c) {
+    case Criterion::abs: {
+      const SymbolValue v = mw.at(x);
+      return {v.kbar - x, v.dkbar - 1.0};
+    }
+    case Criterion::phase:
+      return {mw.phase_ratio(x) - 1.0, mw.phase_ratio_derivative(x)};
+    case Criterion::group: {
+      // c = kbar', c' = kbar'' by a central difference of the analytic first derivative.
+      const double h = 1e-5;
+      const double d = mw.at(x).dkbar;
+      const double dp = mw.at(x + h).dkbar, dm = mw.at(std::max(0.0, x - h)).dkbar;
+      return {d - 1.0, (dp - dm) / (x + h - std::max(0.0, x - h))};
+    }
+  }
+  return {0.0, 0.0};
+}
+
+// A step d such that |c| stays <= tol on [x, x + d], given |c(x)| < tol.
+// Directional form: |c''| <= L2 globally (from the sine-series coefficients), so
+//   |c(x + d)| <= |c(x)| + |c'(x)| d + L2 d^2 / 2,  solved for = tol.
+// Acoustic form: kbar = |Ghat| has no global bound on its second derivative near Ghat = 0;
+// we use the global first-derivative bound L1 (|c(x+d)| <= |c(x)| + L1 d) for abs and phase,
+// and for group a local estimate (documented as not rigorous).
+double safe_step(const ModifiedWavenumber& mw, Criterion c, const ScanPoint& p, double tol, double x) {
+  const double margin = tol - std::abs(p.value);
+  if (mw.form() == SymbolForm::directional) {
+    double l2 = 0.0;
+    switch (c) {
+      case Criterion::abs: l2 = mw.derivative_bound(2); break;
+      case Criterion::phase: l2 = mw.derivative_bound(3) / 3.0; break; // |sinc''| <= 1/3
+      case Criterion::group: l2 = mw.derivative_bound(3); break;
+    }
+    const double a = std::abs(p.slope);
+    if (l2 <= 0.0) return a > 0.0 ? margin / a : std::numeric_limits<double>::infinity();
+    return 2.0 * margin / (a + std::sqrt(a * a + 2.0 * l2 * margin));
+  }
+  double l1 = 0.0;
+  switch (c) {
+    case Criterion::abs: l1 = mw.derivative_bound(1) + 1.0; break;
+    case Criterion::phase: l1 = mw.derivative_bound(2) / 2.0; break; // |sinc'| <= 1/2
+    case Criterion::group: {
+      // |d^2|G|/dx^2| <= 2 |G'|^2 / |G| + |G''|, evaluated with the global bounds on G', G''
+      // and the local |G| (held to at least half its value over the step): local, not global.
+      const double g = std::max(mw.at(x).kbar, 1e-300);
+      l1 = 0.0;
+      const double b1 = mw.derivative_bound(1), b2 = mw.derivative_bound(2);
+      const double l2 = 4.0 * b1 * b1 / g + b2;
+      const double a = std::abs(p.slope);
+      return 2.0 * margin / (a + std::sqrt(a * a + 2.0 * l2 * margin));
+    }
+  }
+  return margin / l1;
+}
+
+struct RootData {
+  const ModifiedWavenumber* mw;
+  Criterion c;
+  double tol;
+};
+
+double margin_fn(double x, void* params) {
+  const auto* d = static_cast<const RootData*>(params);
+  return d->tol - std::abs(criterion_value(*d->mw, d->c, x));
+}
+
+// Brent refinement of the crossing of |c| = tol inside [a, b] (margin(a) > 0 >= margin(b)).
+double refine(const ModifiedWavenumber& mw, Criterion c, double tol, double a, double b) {
+  RootData data{&mw, c, tol};
+  if (margin_fn(b, &data) == 0.0) return b;
+  gsl_function f{&margin_fn, &data};
+  gsl_root_fsolver* s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  if (s == nullptr) throw std::runtime_error("deviating point: GSL could not allocate a root solver");
+  double root = 0.5 * (a + b);
+  if (gsl_root_fsolver_set(s, &f, a, b) == GSL_SUCCESS) {
+    for (int it = 0; it < 200; ++it) {
+      if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS) break;
+      root = gsl_root_fsolver_root(s);
+      const double lo = gsl_root_fsolver_x_lower(s), hi = gsl_root_fsolver_x_upper(s);
+      if (gsl_root_test_interval(lo, hi, 1e-11, 0.0) == GSL_SUCCESS) break;
+    }
+  }
+  gsl_root_fsolver_free(s);
+  return root;
+}
+
+struct GslErrorsOff {
+  GslErrorsOff() { gsl_set_error_handler_off(); }
+};
+
+} // namespace
+
+Criterion parse_criterion(const std::string& name) {
+  if (name == "abs") return Criterion::abs;
+  if (name == "phase") return Criterion::phase;
+  if (name == "group") return Criterion::group;
+  throw std::invalid_argument(fmt::format("--criterion: unknown '{}'; valid: abs, phase, group", name));
+}
+
+std::string to_string(Criterion c) {
+  switch (c) {
+    case Criterion::abs: return "abs";
+    case Criterion::phase: return "phase";
+    case Criterion::group: return "group";
+  }
+  return "?";
+}
+
+void validate(const DeviationSettings& s) {
+  if (!(s.tol > 0.0) || !std::isfinite(s.tol))
+    throw std::invalid_argument(fmt::format("--tol: {} must be finite and > 0", s.tol));
+  if (!(s.kdx_max > 0.0) || !(s.kdx_max <= pi))
+    throw std::invalid_argument(fmt::format("--kdx-max: {} must be in (0, pi]", s.kdx_max));
+}
+
+double criterion_value(const ModifiedWavenumber& mw, Criterion c, double x) {
+  switch (c) {
+    case Criterion::abs: return mw.at(x).kbar - x;
+    case Criterion::phase: return mw.phase_ratio(x) - 1.0;
+    case Criterion::group: return (x == 0.0 ? mw.small_k_slope() : mw.at(x).dkbar) - 1.0;
+  }
+  return 0.0;
+}
+
+DeviatingPoint deviating_point(const ModifiedWavenumber& mw, const DeviationSettings& s) {
+  static const GslErrorsOff gsl_errors_off;
+  validate(s);
+  DeviatingPoint out;
+  const double slope_error = mw.small_k_slope() - 1.0;
+  out.error_at_origin = s.criterion == Criterion::abs ? 0.0 : slope_error;
+  auto finish = [&](double k, DeviationStatus st, std::string note) {
+    out.kstar_dx = k;
+    out.ppw = k > 0.0 ? 2.0 * pi / k : std::numeric_limits<double>::infinity();
+    out.status = st;
+    out.note = std::move(note);
+    return out;
+  };
+  if (std::abs(out.error_at_origin) > s.tol)
+    return finish(0.0, DeviationStatus::fails_at_origin,
+                  fmt::format("criterion '{}' fails as k dx -> 0: kbar/k - 1 = {:.6g} exceeds tol {:g}",
+                              to_string(s.criterion), slope_error, s.tol));
+
+  constexpr double bracket = 1e-7;
+  constexpr double max_step = 0.05;
+  double x = 0.0;
+  ScanPoint p = evaluate(mw, s.criterion, x);
+  if (s.criterion == Criterion::abs) p.slope = slope_error;
+  while (x < s.kdx_max) {
+    double d = safe_step(mw, s.criterion, p, s.tol, x);
+    d = std::min(std::max(d, bracket), max_step);
+    const double xn = std::min(x + d, s.kdx_max);
+    const ScanPoint pn = evaluate(mw, s.criterion, xn);
+    if (std::abs(pn.value) > s.tol) {
+      return finish(refine(mw, s.criterion, s.tol, x, xn), DeviationStatus::found, "");
+    }
+    x = xn;
+    p = pn;
+  }
+  return finish(s.kdx_max, DeviationStatus::holds_to_limit,
+                fmt::format("criterion '{}' holds up to k dx = {:.6g}", to_string(s.criterion), s.kdx_max));
+}
+
+DeviatingPoint deviating_point(const GradientOperator& op, const Vec3& direction, SymbolForm form,
+                               const DeviationSettings& s) {
+  return deviating_point(ModifiedWavenumber(op, direction, form), s);
+}
+
+DirectionalMinimum deviating_point_all_directions(const GradientOperator& op, const Lattice& lattice, SymbolForm form,
+                                                  const DeviationSettings& s) {
+  validate(s);
+  DirectionalMinimum best;
+  best.point.kstar_dx = std::numeric_limits<double>::infinity();
+  auto consider = [&](double th, double el) {
+    const DeviatingPoint p = deviating_point(op, direction_vector(th, el), form, s);
+    if (p.kstar_dx < best.point.kstar_dx) best = {p, th, el};
+    return p.kstar_dx;
+  };
+  if (lattice.dim() == 1) {
+    consider(0.0, 0.0);
+    return best;
+  }
+  if (lattice.dim() == 2) {
+    const double sector = lattice.symmetry_sector_deg();
+    const int n = static_cast<int>(std::lround(sector / 0.5));
+    for (int i = 0; i <= n; ++i) consider(sector * i / n, 0.0);
+    // Golden-section refinement in the two sample intervals around the best sample.
+    double lo = std::max(0.0, best.theta_deg - sector / n), hi = std::min(sector, best.theta_deg + sector / n);
+    const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+    double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+    double fa = consider(a, 0.0), fb = consider(b, 0.0);
+    for (int it = 0; it < 40 && hi - lo > 1e-6; ++it) {
+      if (fa < fb) { hi = b; b = a; fb = fa; a = hi - g * (hi - lo); fa = consider(a, 0.0); }
+      else { lo = a; a = b; fa = fb; b = lo + g * (hi - lo); fb = consider(b, 0.0); }
+    }
+    return best;
+  }
+  // 3D cubic: fundamental domain x >= y >= z >= 0: azimuth in [0, 45], elevation in
+  // [0, atan(sin(azimuth))], 1-degree grid.
+  for (int i = 0; i <= 45; ++i) {
+    const double th = i;
+    const double elmax = std::atan(std::sin(th * pi / 180.0)) * 180.0 / pi;
+    const int ne = std::max(0, static_cast<int>(std::floor(elmax)));
+    for (int j = 0; j <= ne; ++j) consider(th, j);
+    if (elmax > ne) consider(th, elmax);
+  }
+  return best;
+}
+
+} // namespace sphdrp

@@ -1,0 +1,248 @@
+#include "sphdrp/dispersion/modified_wavenumber.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace sphdrp {
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+// sinc(u) = sin(u)/u and its derivative, stable for small u (series to u^6).
+double sinc(double u) {
+  if (std::abs(u) < 1e-3) {
+    const double u2 = u * u;
+    return 1.0 - u2 / 6.0 + u2 * u2 / 120.0;
+  }
+  return std::sin(u) / u;
+}
+double sinc_derivative(double u) {
+  if (std::abs(u) < 1e-3) {
+    const double u2 = u * u;
+    return -u / 3.0 + u * u2 / 30.0;
+  }
+  return (u * std::cos(u) - std::sin(u)) / (u * u);
+}
+double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+} // namespace
+
+SymbolForm parse_form(const std::string& name) {
+  if (name == "directional") return SymbolForm::directional;
+  if (name == "acoustic") return SymbolForm::acoustic;
+  throw std::invalid_argument(fmt::format("--form: unknown '{}'; valid: directional, acoustic", name));
+}
+
+std::string to_string(SymbolForm f) { return f == SymbolForm::directional ? "directional" : "acoustic"; }
+
+Vec3 direction_vector(double theta_deg, double elevation_deg) {
+  if (!std::isfinite(theta_deg)) throw std::invalid_argument("--theta: must be a finite angle in degrees");
+  if (!std::isfinite(elevation_deg)) throw std::invalid_argument("--elevation: must be a finite angle in degrees");
+  const double t = theta_deg * pi / 180.0, e = elevation_deg * pi / 180.0;
+  Vec3 v{std::cos(e) * std::cos(t), std::cos(e) * std::sin(t), std::sin(e)};
+  // Snap round-off so that axis directions give exact integer projections.
+  for (double& c : v)
+    if (std::abs(c) < 1e-15) c = 0.0;
+  return v;
+}
+
+ModifiedWavenumber::ModifiedWavenumber(const GradientOperator& op, const Vec3& e, SymbolForm form)
+    : form_(form), dim_(op.dim) {
+  const double en = norm(e);
+  if (!(en > 0.0)) throw std::invalid_argument("direction: zero vector");
+  const Vec3 u{e[0] / en, e[1] / en, e[2] / en};
+  // Collect (s, C) for s > 0; the pair (-o, -w) contributes the same term, so double it.
+  struct Term { double s; Vec3 c; };
+  std::vector<Term> raw;
+  raw.reserve(op.offsets.size());
+  bool all_integer = true;
+  for (std::size_t j = 0; j < op.offsets.size(); ++j) {
+    const double s = dot(u, op.offsets[j]);
+    if (s <= 1e-12) continue; // s < 0 is the mirrored partner; s = 0 contributes sin(0) = 0
+    raw.push_back({s, op.weights[j]});
+    if (std::abs(s - std::round(s)) > 1e-12) all_integer = false;
+  }
+  integer_ = all_integer;
+  if (integer_) {
+    int smax = 0;
+    for (const auto& t : raw) smax = std::max(smax, static_cast<int>(std::lround(t.s)));
+    dense_cv_.assign(static_cast<std::size_t>(smax), Vec3{});
+    for (const auto& t : raw) {
+      auto& c = dense_cv_[static_cast<std::size_t>(std::lround(t.s)) - 1];
+      for (int a = 0; a < 3; ++a) c[a] += 2.0 * t.c[a];
+    }
+    for (int m = 0; m < smax; ++m) {
+      s_.push_back(m + 1);
+      cv_.push_back(dense_cv_[static_cast<std::size_t>(m)]);
+    }
+  } else {
+    std::sort(raw.begin(), raw.end(), [](const Term& a, const Term& b) { return a.s < b.s; });
+    for (const auto& t : raw) {
+      if (!s_.empty() && std::abs(t.s - s_.back()) <= 1e-12 * std::max(1.0, t.s)) {
+        for (int a = 0; a < 3; ++a) cv_.back()[a] += 2.0 * t.c[a];
+      } else {
+        s_.push_back(t.s);
+        cv_.push_back({2.0 * t.c[0], 2.0 * t.c[1], 2.0 * t.c[2]});
+      }
+    }
+  }
+  c_.resize(s_.size());
+  for (std::size_t m = 0; m < s_.size(); ++m) c_[m] = dot(u, cv_[m]);
+  if (integer_) dense_c_ = c_;
+  for (std::size_t m = 0; m < s_.size(); ++m) {
+    const double mag = form_ == SymbolForm::directional ? std::abs(c_[m]) : norm(cv_[m]);
+    double p = 1.0;
+    for (int n = 0; n < 4; ++n) {
+      bounds_[n] += mag * p;
+      p *= s_[m];
+    }
+  }
+}
+
+void ModifiedWavenumber::vector_at(double x, Vec3& g, Vec3& dg) const {
+  g = {0, 0, 0};
+  dg = {0, 0, 0};
+  if (integer_) {
+    const double c1 = std::cos(x), s1 = std::sin(x);
+    double cm = 1.0, sm = 0.0;
+    for (std::size_t m = 0; m < dense_cv_.size(); ++m) {
+      const double cn = cm * c1 - sm * s1;
+      sm = sm * c1 + cm * s1;
+      cm = cn;
+      const double fm = static_cast<double>(m + 1);
+      for (int a = 0; a < 3; ++a) {
+        g[a] += dense_cv_[m][a] * sm;
+        dg[a] += dense_cv_[m][a] * fm * cm;
+      }
+    }
+    return;
+  }
+  for (std::size_t m = 0; m < s_.size(); ++m) {
+    const double sn = std::sin(s_[m] * x), cs = std::cos(s_[m] * x);
+    for (int a = 0; a < 3; ++a) {
+      g[a] += cv_[m][a] * sn;
+      dg[a] += cv_[m][a] * s_[m] * cs;
+    }
+  }
+}
+
+SymbolValue ModifiedWavenumber::at(double x) const {
+  if (form_ == SymbolForm::directional) {
+    double k = 0.0, dk = 0.0;
+    if (integer_) {
+      const double c1 = std::cos(x), s1 = std::sin(x);
+      double cm = 1.0, sm = 0.0;
+      for (std::size_t m = 0; m < dense_c_.size(); ++m) {
+        const double cn = cm * c1 - sm * s1;
+        sm = sm * c1 + cm * s1;
+        cm = cn;
+        k += dense_c_[m] * sm;
+        dk += dense_c_[m] * static_cast<double>(m + 1) * cm;
+      }
+    } else {
+      for (std::size_t m = 0; m < s_.size(); ++m) {
+        k += c_[m] * std::sin(s_[m] * x);
+        dk += c_[m] * s_[m] * std::cos(s_[m] * x);
+      }
+    }
+    return {k, dk};
+  }
+  Vec3 g, dg;
+  vector_at(x, g, dg);
+  const double n = norm(g);
+  if (n == 0.0) return {0.0, x == 0.0 ? small_k_slope() : 0.0};
+  return {n, dot(g, dg) / n};
+}
+
+double ModifiedWavenumber::small_k_slope() const {
+  if (form_ == SymbolForm::directional) {
+    double s = 0.0;
+    for (std::size_t m = 0; m < s_.size(); ++m) s += c_[m] * s_[m];
+    return s;
+  }
+  Vec3 g{};
+  for (std::size_t m = 0; m < s_.size(); ++m)
+    for (int a = 0; a < 3; ++a) g[a] += cv_[m][a] * s_[m];
+  return norm(g);
+}
+
+double ModifiedWavenumber::phase_ratio(double x) const {
+  if (x == 0.0) return small_k_slope();
+  if (form_ == SymbolForm::directional) {
+    double r = 0.0;
+    for (std::size_t m = 0; m < s_.size(); ++m) r += c_[m] * s_[m] * sinc(s_[m] * x);
+    return r;
+  }
+  Vec3 g{};
+  for (std::size_t m = 0; m < s_.size(); ++m)
+    for (int a = 0; a < 3; ++a) g[a] += cv_[m][a] * s_[m] * sinc(s_[m] * x);
+  return norm(g);
+}
+
+double ModifiedWavenumber::phase_ratio_derivative(double x) const {
+  if (form_ == SymbolForm::directional) {
+    double r = 0.0;
+    for (std::size_t m = 0; m < s_.size(); ++m) r += c_[m] * s_[m] * s_[m] * sinc_derivative(s_[m] * x);
+    return r;
+  }
+  Vec3 g{}, dg{};
+  for (std::size_t m = 0; m < s_.size(); ++m)
+    for (int a = 0; a < 3; ++a) {
+      g[a] += cv_[m][a] * s_[m] * sinc(s_[m] * x);
+      dg[a] += cv_[m][a] * s_[m] * s_[m] * sinc_derivative(s_[m] * x);
+    }
+  const double n = norm(g);
+  return n == 0.0 ? 0.0 : dot(g, dg) / n;
+}
+
+void ModifiedWavenumber::evaluate(std::span<const double> x, std::span<double> kbar, std::span<double> dkbar) const {
+  if (kbar.size() != x.size() || dkbar.size() != x.size())
+    throw std::invalid_argument("evaluate: output spans must match the input size");
+  const std::size_t n = x.size();
+  // Uniform grid with integer harmonics in the directional form: rotate the phasors
+  // exp(i m x) across samples by exp(i m dx) (re-seeded every 256 samples to bound drift).
+  bool uniform = n > 8 && integer_ && form_ == SymbolForm::directional;
+  const double step = n > 1 ? x[1] - x[0] : 0.0;
+  if (uniform)
+    for (std::size_t i = 1; i < n && uniform; ++i)
+      uniform = std::abs((x[i] - x[i - 1]) - step) <= 1e-12 * std::max(1.0, std::abs(x[i]));
+  if (!uniform) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const SymbolValue v = at(x[i]);
+      kbar[i] = v.kbar;
+      dkbar[i] = v.dkbar;
+    }
+    return;
+  }
+  const std::size_t M = dense_c_.size();
+  std::vector<double> cr(M), ci(M), rr(M), ri(M); // current phasor exp(i m x_i), rotation exp(i m step)
+  constexpr std::size_t reseed = 256;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i % reseed == 0) {
+      for (std::size_t m = 0; m < M; ++m) {
+        const double f = static_cast<double>(m + 1);
+        cr[m] = std::cos(f * x[i]);
+        ci[m] = std::sin(f * x[i]);
+        rr[m] = std::cos(f * step);
+        ri[m] = std::sin(f * step);
+      }
+    }
+    double k = 0.0, dk = 0.0;
+    for (std::size_t m = 0; m < M; ++m) {
+      k += dense_c_[m] * ci[m];
+      dk += dense_c_[m] * static_cast<double>(m + 1) * cr[m];
+      const double nr = cr[m] * rr[m] - ci[m] * ri[m];
+      ci[m] = ci[m] * rr[m] + cr[m] * ri[m];
+      cr[m] = nr;
+    }
+    kbar[i] = k;
+    dkbar[i] = dk;
+  }
+}
+
+} // namespace sphdrp

@@ -1,0 +1,79 @@
+#pragma once
+// The modified wavenumber kbar(k dx) of a gradient operator along a direction e (Eq. 20).
+//
+// Along e, k.o_j = (k dx) s_j with s_j = e.o_j, so the symbol reduces to a sine series over the
+// distinct positive projections s_m (pairs o, -o merged, s = 0 terms dropped):
+//   Ghat(x e) = sum_m C_m sin(s_m x),   x = k dx,   C_m a vector.
+// Directional form (Eq. 20 itself): kbar = e.Ghat = sum_m c_m sin(s_m x), c_m = e.C_m.
+// Acoustic form: the semi-discrete linearised Euler system propagates with
+// omega = c0 |Ghat(k)|, so kbar = |Ghat|. On the axis of a square lattice the two coincide.
+// When every s_m is an integer (the line, and the axes of square and cubic lattices) a dense
+// grid costs one complex multiply per sample and term (Chebyshev-style rotation recurrence),
+// not one call of sin per sample and neighbour.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sphdrp/dispersion/gradient_operator.hpp"
+
+namespace sphdrp {
+
+enum class SymbolForm { directional, acoustic };
+
+[[nodiscard]] SymbolForm parse_form(const std::string& name);
+[[nodiscard]] std::string to_string(SymbolForm f);
+
+/// Unit vector of a direction: azimuth theta (degrees, from the x axis in the xy-plane) and,
+/// in 3D, elevation (degrees above the xy-plane).
+[[nodiscard]] Vec3 direction_vector(double theta_deg, double elevation_deg = 0.0);
+
+/// Value and first derivative (d/d(k dx)) of kbar dx.
+struct SymbolValue {
+  double kbar = 0.0;
+  double dkbar = 0.0;
+};
+
+class ModifiedWavenumber {
+public:
+  ModifiedWavenumber(const GradientOperator& op, const Vec3& direction, SymbolForm form);
+
+  [[nodiscard]] SymbolForm form() const { return form_; }
+  [[nodiscard]] std::size_t terms() const { return s_.size(); }
+  [[nodiscard]] const std::vector<double>& frequencies() const { return s_; }
+  /// Directional coefficients c_m (e.C_m).
+  [[nodiscard]] const std::vector<double>& coefficients() const { return c_; }
+  [[nodiscard]] bool integer_harmonics() const { return integer_; }
+
+  /// kbar dx and d kbar/dk at x = k dx.
+  [[nodiscard]] SymbolValue at(double x) const;
+  [[nodiscard]] double operator()(double x) const { return at(x).kbar; }
+  /// kbar/k at x (stable as x -> 0; equals small_k_slope() at x = 0).
+  [[nodiscard]] double phase_ratio(double x) const;
+  /// d/dx (kbar/k) at x (stable as x -> 0).
+  [[nodiscard]] double phase_ratio_derivative(double x) const;
+  /// lim_{k -> 0} kbar/k: 1 for a consistent operator.
+  [[nodiscard]] double small_k_slope() const;
+
+  /// Fills kbar[i], dkbar[i] for every x[i]; fast for a uniform grid with integer harmonics.
+  void evaluate(std::span<const double> x, std::span<double> kbar, std::span<double> dkbar) const;
+
+  /// Bound on sum_m |C_m| s_m^n (Euclidean norm of C_m in the acoustic form): bounds the n-th
+  /// derivative of kbar (directional) or of Ghat (acoustic).
+  [[nodiscard]] double derivative_bound(int n) const { return bounds_[static_cast<std::size_t>(n)]; }
+
+private:
+  void vector_at(double x, Vec3& g, Vec3& dg) const;
+
+  SymbolForm form_;
+  int dim_;
+  std::vector<double> s_;  ///< distinct positive projections
+  std::vector<double> c_;  ///< directional coefficients
+  std::vector<Vec3> cv_;   ///< vector coefficients (acoustic form)
+  std::vector<double> dense_c_; ///< c by integer harmonic 1..n (directional, integer case)
+  std::vector<Vec3> dense_cv_;  ///< C by integer harmonic (acoustic, integer case)
+  bool integer_ = false;
+  double bounds_[4] = {0, 0, 0, 0};
+};
+
+} // namespace sphdrp

@@ -1,0 +1,124 @@
+#include "sphdrp/dispersion/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+
+namespace sphdrp {
+
+std::vector<double> sweep_grid(double q_min, double q_max, double q_step) {
+  if (!std::isfinite(q_min) || !(q_min > 0.0))
+    throw std::invalid_argument(fmt::format("--q-min: {} must be finite and > 0", q_min));
+  if (!std::isfinite(q_max) || !(q_max >= q_min))
+    throw std::invalid_argument(fmt::format("--q-max: {} must be finite and >= --q-min {}", q_max, q_min));
+  if (!std::isfinite(q_step) || !(q_step > 0.0))
+    throw std::invalid_argument(fmt::format("--q-step: {} must be finite and > 0", q_step));
+  const double count = std::floor((q_max - q_min) / q_step + 1e-9) + 1.0;
+  if (count > 1e7)
+    throw std::invalid_argument(fmt::format(
+        "--q-step: the sweep has {:.0f} points; at most 1e7 are allowed (raise --q-step or narrow the range)", count));
+  if (q_max > 1000.0) throw std::invalid_argument(fmt::format("--q-max: {} exceeds 1000", q_max));
+  std::vector<double> qs(static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < qs.size(); ++i) qs[i] = q_min + static_cast<double>(i) * q_step;
+  return qs;
+}
+
+SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSettings& st) {
+  validate(st.deviation);
+  if (!kernel.supports_dim(lattice.dim()))
+    throw std::invalid_argument(fmt::format("--kernel: '{}' is not defined in {}D", kernel.name(), lattice.dim()));
+  std::vector<double> qs = sweep_grid(st.q_min, st.q_max, st.q_step);
+  const double q_floor = 1.0 / kernel.support_factor();
+  qs.erase(std::remove_if(qs.begin(), qs.end(), [&](double q) { return q <= q_floor * (1.0 + 1e-15); }), qs.end());
+  // One neighbour list for the largest support; every q takes its prefix.
+  const std::vector<Offset> neighbours =
+      qs.empty() ? std::vector<Offset>{} : lattice.neighbours(kernel.support_radius(qs.back()) * (1.0 + 1e-12));
+
+  SweepResult result;
+  result.points.resize(qs.size());
+  unsigned threads = st.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : st.threads;
+  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, qs.size() / 16)));
+
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&](std::size_t begin, std::size_t end) {
+    try {
+      for (std::size_t i = begin; i < end; ++i) {
+        const double q = qs[i];
+        const GradientOperator op =
+            with_correction(sph_gradient(kernel, q, lattice, &neighbours), st.correction);
+        SweepPoint& sp = result.points[i];
+        sp.q = q;
+        const double radius = kernel.support_radius(q);
+        sp.neighbours = static_cast<int>(
+            std::lower_bound(neighbours.begin(), neighbours.end(), radius,
+                             [](const Offset& o, double r) { return o.r < r; }) -
+            neighbours.begin());
+        if (st.all_directions) {
+          const DirectionalMinimum m = deviating_point_all_directions(op, lattice, st.form, st.deviation);
+          sp.point = m.point;
+          sp.theta_deg = m.theta_deg;
+        } else {
+          sp.point = deviating_point(op, st.direction, st.form, st.deviation);
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+    }
+  };
+  // Interleaved blocks balance the cost (which grows with q) across threads.
+  std::vector<std::thread> pool;
+  const std::size_t block = 64;
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> plan(threads);
+  for (std::size_t b = 0, t = 0; b < qs.size(); b += block, t = (t + 1) % threads)
+    plan[t].emplace_back(b, std::min(qs.size(), b + block));
+  for (unsigned t = 1; t < threads; ++t)
+    pool.emplace_back([&, t] { for (auto [a, b] : plan[t]) work(a, b); });
+  for (auto [a, b] : plan[0]) work(a, b);
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+  result.peaks = find_peaks(result.points, st.min_prominence);
+  return result;
+}
+
+std::vector<SweepPeak> find_peaks(const std::vector<SweepPoint>& pts, double min_prominence) {
+  std::vector<SweepPeak> peaks;
+  const std::size_t n = pts.size();
+  auto k = [&](std::size_t i) { return pts[i].point.kstar_dx; };
+  for (std::size_t i = 0; i < n; ++i) {
+    // A local maximum, plateaus reported at their first point.
+    if (i > 0 && !(k(i) > k(i - 1))) continue;
+    std::size_t j = i;
+    while (j + 1 < n && k(j + 1) == k(i)) ++j;
+    if (j + 1 < n && k(j + 1) > k(i)) continue;
+    if (k(i) <= 0.0) continue;
+    // Prominence: descend each side until a higher point (or the end); the key col is the
+    // higher of the two minima.
+    double left_min = k(i), right_min = k(i);
+    bool left_higher = false, right_higher = false;
+    for (std::size_t a = i; a-- > 0;) {
+      if (k(a) > k(i)) { left_higher = true; break; }
+      left_min = std::min(left_min, k(a));
+    }
+    for (std::size_t b = j + 1; b < n; ++b) {
+      if (k(b) > k(i)) { right_higher = true; break; }
+      right_min = std::min(right_min, k(b));
+    }
+    double col;
+    if (left_higher && right_higher) col = std::max(left_min, right_min);
+    else if (left_higher) col = left_min;
+    else if (right_higher) col = right_min;
+    else col = std::min(left_min, right_min); // the global maximum
+    const double prom = k(i) - col;
+    if (prom >= min_prominence) peaks.push_back({pts[i].q, k(i), pts[i].point.ppw, prom});
+  }
+  return peaks;
+}
+
+} // namespace sphdrp

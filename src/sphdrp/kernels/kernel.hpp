@@ -1,0 +1,90 @@
+#pragma once
+// SPH smoothing kernels as immutable value types.
+//
+// A kernel is written in q = r/h as a shape w(q) kept apart from its normalisation:
+//   W(r, h) = sigma_d / h^d * w(r/h),   dW/dr = sigma_d / h^(d+1) * w'(r/h),
+// with support radius kappa*h (kappa = support_factor()). sigma_d makes the integral of W over
+// its actual support equal to 1 in dimension d (a truncated kernel too), except for the named
+// variant `cubic_eq4`, the paper's Eq. 4 taken literally, which integrates to 1.5.
+//
+// Kernel holds a shared pointer to an immutable shape, so copies are cheap, two kernels with
+// different h coexist (h is an argument, never state), and shapes loaded from a file
+// (design/kernel_file.hpp) are used exactly like the built-in ones.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sphdrp {
+
+/// The polymorphic shape behind a Kernel. Implement it to add a kernel family.
+class KernelShape {
+public:
+  virtual ~KernelShape() = default;
+  /// Registry name ("cubic", "quintic", ... or a file kernel's own name).
+  [[nodiscard]] virtual std::string name() const = 0;
+  /// kappa: the support radius is kappa*h.
+  [[nodiscard]] virtual double support_factor() const = 0;
+  /// Whether the shape is defined in dimension dim (1, 2 or 3).
+  [[nodiscard]] virtual bool supports_dim(int dim) const = 0;
+  /// w(q) for 0 <= q; zero for q >= kappa.
+  [[nodiscard]] virtual double w(double q, int dim) const = 0;
+  /// dw/dq; zero for q >= kappa.
+  [[nodiscard]] virtual double dwdq(double q, int dim) const = 0;
+  /// sigma_d in W = sigma_d/h^d w(r/h).
+  [[nodiscard]] virtual double sigma(int dim) const = 0;
+  /// sigma_d written as a formula, for listings ("10/(7 pi)").
+  [[nodiscard]] virtual std::string sigma_text(int dim) const = 0;
+  /// Where the formula comes from.
+  [[nodiscard]] virtual std::string source() const = 0;
+  /// The q = h/dx a designed kernel was optimised for; empty for built-in kernels.
+  [[nodiscard]] virtual std::optional<double> design_q() const { return std::nullopt; }
+  /// The lattice a designed kernel was optimised for; empty for built-in kernels.
+  [[nodiscard]] virtual std::optional<std::string> design_lattice() const { return std::nullopt; }
+};
+
+/// A smoothing kernel: a cheap, immutable value.
+class Kernel {
+public:
+  explicit Kernel(std::shared_ptr<const KernelShape> shape);
+
+  [[nodiscard]] std::string name() const { return shape_->name(); }
+  [[nodiscard]] double support_factor() const { return kappa_; }
+  [[nodiscard]] double support_radius(double h) const { return kappa_ * h; }
+  [[nodiscard]] bool supports_dim(int dim) const { return shape_->supports_dim(dim); }
+  [[nodiscard]] std::string source() const { return shape_->source(); }
+  [[nodiscard]] std::string sigma_text(int dim) const { return shape_->sigma_text(dim); }
+  [[nodiscard]] std::optional<double> design_q() const { return shape_->design_q(); }
+  [[nodiscard]] std::optional<std::string> design_lattice() const { return shape_->design_lattice(); }
+
+  /// Shape w(q) and its derivative (unnormalised).
+  [[nodiscard]] double w(double q, int dim) const { return shape_->w(q, dim); }
+  [[nodiscard]] double dwdq(double q, int dim) const { return shape_->dwdq(q, dim); }
+  /// Normalisation sigma_d. Throws std::invalid_argument if dim is not supported.
+  [[nodiscard]] double sigma(int dim) const;
+
+  /// W(r, h) in dimension dim. Throws std::invalid_argument for h <= 0 or unsupported dim.
+  [[nodiscard]] double value(double r, double h, int dim) const;
+  /// dW/dr (r, h) in dimension dim.
+  [[nodiscard]] double derivative(double r, double h, int dim) const;
+
+  [[nodiscard]] const KernelShape& shape() const { return *shape_; }
+
+private:
+  std::shared_ptr<const KernelShape> shape_;
+  double kappa_;
+};
+
+/// Names of the built-in kernels, in listing order.
+[[nodiscard]] std::vector<std::string> builtin_kernel_names();
+
+/// A built-in kernel by name. Throws std::invalid_argument naming the valid names.
+[[nodiscard]] Kernel builtin_kernel(std::string_view name);
+
+/// A built-in kernel by name, or a kernel file (a name ending in ".json" or an existing path).
+/// Throws std::invalid_argument (unknown name) or std::runtime_error (bad file).
+[[nodiscard]] Kernel resolve_kernel(std::string_view name_or_path);
+
+} // namespace sphdrp

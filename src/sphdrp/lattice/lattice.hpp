@@ -1,0 +1,47 @@
+#pragma once
+// Uniform particle lattices of spacing dx = 1 (all lengths in units of dx).
+// Particle volume V = m_j / rho_j: 1 (line), 1 (square), sqrt(3)/2 (hexagonal), 1 (cubic).
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sphdrp {
+
+enum class LatticeKind { line, square, hex, cubic };
+
+/// A neighbour of the particle at the origin: offset x_j - x_i (units of dx) and its length.
+struct Offset {
+  std::array<double, 3> x{};
+  double r = 0.0;
+};
+
+class Lattice {
+public:
+  explicit Lattice(LatticeKind kind);
+
+  [[nodiscard]] LatticeKind kind() const { return kind_; }
+  [[nodiscard]] std::string name() const;
+  [[nodiscard]] int dim() const { return dim_; }
+  /// Particle volume m_j/rho_j in units of dx^d.
+  [[nodiscard]] double particle_volume() const { return volume_; }
+  /// Every lattice point with 0 < |x| < radius, sorted by (r, x) so sums are deterministic.
+  /// Throws std::invalid_argument for radius <= 0 or not finite.
+  [[nodiscard]] std::vector<Offset> neighbours(double radius) const;
+  /// Angle of the smallest direction sector that generates all others by the lattice's
+  /// symmetry (degrees): 0 for the line, 45 for square and cubic, 30 for hexagonal.
+  [[nodiscard]] double symmetry_sector_deg() const;
+
+private:
+  LatticeKind kind_;
+  int dim_;
+  double volume_;
+};
+
+/// Parses "line", "square", "hex", "cubic". Throws std::invalid_argument naming --lattice.
+[[nodiscard]] LatticeKind parse_lattice(std::string_view name);
+/// The default lattice of a dimension: line, square, cubic.
+[[nodiscard]] LatticeKind default_lattice(int dim);
+
+} // namespace sphdrp
