@@ -21,3 +21,11 @@ target_include_directories(sphdrp_core PUBLIC
 target_link_libraries(sphdrp_core
   PUBLIC Threads::Threads
   PRIVATE fmt::fmt PkgConfig::GSL nlohmann_json::nlohmann_json sphdrp_warnings)
+
+# Further libraries, one folder each (sphdrp::design over NLopt, sphdrp::acoustics over FFTW),
+# add themselves when present.
+foreach(area design acoustics)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sphdrp/${area}/CMakeLists.txt)
+    add_subdirectory(sphdrp/${area})
+  endif()
+endforeach()
