@@ -22,9 +22,10 @@ target_link_libraries(sphdrp_core
   PUBLIC Threads::Threads
   PRIVATE fmt::fmt PkgConfig::GSL nlohmann_json::nlohmann_json sphdrp_warnings)
 
-# Further libraries, one folder each (sphdrp::design over NLopt, sphdrp::acoustics over FFTW),
+# Further libraries, one folder each (sphdrp::api, sphdrp::design over NLopt,
+# sphdrp::acoustics over FFTW, sphdrp::plan),
 # add themselves when present.
-foreach(area design acoustics)
+foreach(area api design acoustics plan)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sphdrp/${area}/CMakeLists.txt)
     add_subdirectory(sphdrp/${area})
   endif()

@@ -12,7 +12,7 @@ function(sphdrp_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
-foreach(area kernels lattice dispersion design acoustics apps)
+foreach(area kernels lattice dispersion design acoustics plan apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
