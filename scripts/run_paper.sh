@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The main job: sets up the machine, builds, and reproduces the paper on built-in defaults.
+# Writes the data (CSV/JSON), out/report.md and, when the Python part is built, out/figures/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+bash scripts/build.sh
+out=${1:-out}
+./build/apps/sphdrp/sphdrp paper --out "$out"
+if [ -f python/scripts/make_figures.py ]; then
+  if [ -f scripts/install_python_path.sh ]; then bash scripts/install_python_path.sh build; fi
+  /usr/bin/python3 python/scripts/make_figures.py --data "$out" --out "$out/figures"
+fi
+echo "main job: results in $out/ (report: $out/report.md)"
