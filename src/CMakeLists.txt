@@ -8,6 +8,8 @@ add_library(sphdrp_core
   sphdrp/dispersion/modified_wavenumber.cpp
   sphdrp/dispersion/deviating_point.cpp
   sphdrp/dispersion/sweep.cpp
+  sphdrp/dispersion/spectral_radius.cpp
+  sphdrp/dispersion/time_integrator.cpp
 )
 add_library(sphdrp::core ALIAS sphdrp_core)
 target_compile_features(sphdrp_core PUBLIC cxx_std_20)

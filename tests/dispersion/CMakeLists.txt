@@ -1,0 +1,2 @@
+sphdrp_add_test(spectral_radius_test SOURCES spectral_radius_test.cpp)
+sphdrp_add_test(time_integrator_test SOURCES time_integrator_test.cpp)
