@@ -1,0 +1,163 @@
+"""sphdrp: dispersion analysis and design of SPH kernels for acoustics.
+
+The functions mirror the command line: one per subcommand, keyword arguments named after its
+options (``--all-directions`` -> ``all_directions``, ``--kdx-max`` -> ``kdx_max``)::
+
+    >>> import sphdrp
+    >>> r = sphdrp.kstar(kernel="cubic", dim=2, q=1.02)      # sphdrp kstar --format json
+    >>> round(r["kstar_dx"], 3), r["criterion"], r["lattice"]
+    (0.381, 'abs', 'square')
+    >>> c = sphdrp.curve(kernel="cubic", q=1.02, n=400)       # NumPy columns
+    >>> c["kdx"].shape, c["kbar_dx"].dtype
+    ((400,), dtype('float64'))
+
+Results are dicts with the members of ``sphdrp <subcommand> --format json`` (``metadata``,
+the scalar fields, ``peaks`` for a sweep); a table (curve points, sweep points, kernel
+samples) comes as NumPy columns both under its JSON name and at the top level
+(``c["kdx"]``). The numbers are the library's own doubles, passed through the same code
+(``sphdrp::api``) the command line runs, so they equal its output to the last printed digit.
+Bad arguments raise ValueError with the command line's one-line message
+(e.g. ``--q: -1 must be finite and > 0``).
+
+``sphdrp.plotting`` (figures), ``sphdrp.io`` (readers for the tools' CSV/JSON) and
+``sphdrp.style`` work without the compiled module.
+"""
+
+from __future__ import annotations
+
+import math as _math
+from typing import Any
+
+try:
+    from . import _core  # the compiled extension (built into <build>/python/sphdrp/)
+    _CORE_ERROR: Exception | None = None
+except ImportError as _e:  # pure-Python use (plotting from files) still works
+    _core = None
+    _CORE_ERROR = _e
+
+try:
+    from . import _build_info  # written by CMake: where the CLI and the sources are
+except ImportError:
+    _build_info = None
+
+__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "Kernel", "have_core",
+           "cli_path", "__version__"]
+
+__version__ = getattr(_core, "__version__", "unknown")
+
+
+def have_core() -> bool:
+    """Whether the compiled module sphdrp._core is importable."""
+    return _core is not None
+
+
+def _need_core():
+    if _core is None:
+        raise ImportError(
+            "sphdrp._core (the compiled module) is not importable: build the project "
+            "(scripts/build.sh) and run scripts/install_python_path.sh, or put "
+            "<build>/python on sys.path" + (f" ({_CORE_ERROR})" if _CORE_ERROR else ""))
+    return _core
+
+
+def cli_path() -> str | None:
+    """Path of the `sphdrp` executable of the build this package belongs to, if known."""
+    if _build_info is not None and getattr(_build_info, "CLI", ""):
+        return _build_info.CLI
+    return None
+
+
+def _flatten(doc: dict) -> dict:
+    """Expose the table's columns at the top level too (without hiding a scalar field)."""
+    name = doc.get("table")
+    if name and isinstance(doc.get(name), dict):
+        for col, values in doc[name].items():
+            doc.setdefault(col, values)
+    return doc
+
+
+def _list(x: Any) -> list[float] | None:
+    if x is None:
+        return None
+    if isinstance(x, (int, float)):
+        return [float(x)]
+    return [float(v) for v in list(x)]
+
+
+def kernels() -> list[dict]:
+    """``sphdrp kernels list``: one dict per built-in kernel (name, support factor, source,
+    normalisation per dimension)."""
+    doc = _need_core().kernels()
+    name = doc.get("table")
+    if name and isinstance(doc.get(name), dict):
+        cols = doc[name]
+        keys = list(cols)
+        n = len(cols[keys[0]]) if keys else 0
+        return [{k: (cols[k][i].item() if hasattr(cols[k][i], "item") else cols[k][i])
+                 for k in keys} for i in range(n)]
+    for key in ("kernels", "rows"):
+        if isinstance(doc.get(key), list):
+            return doc[key]
+    return [doc]
+
+
+def kernels_document() -> dict:
+    """``sphdrp kernels list --format json`` as a whole (with metadata)."""
+    return _flatten(_need_core().kernels())
+
+
+def kernels_eval(*, kernel: str = "cubic", dim: int = 2, at) -> dict:
+    """``sphdrp kernels eval --kernel K --dim D --at q1,q2,...``: NumPy columns q, w, dwdq
+    (the normalised W(r = q, h = 1) and dW/dr)."""
+    return _flatten(_need_core().kernels_eval(kernel=kernel, dim=dim, at=_list(at)))
+
+
+def curve(*, kernel: str | None = None, stencil: str | None = None, q: float | None = None,
+          dim: int | None = None, lattice: str | None = None, theta: float = 0.0,
+          elevation: float = 0.0, form: str = "directional", correction: str = "none",
+          kdx=None, n: int | None = None, kdx_max: float | None = None) -> dict:
+    """``sphdrp curve``: kbar dx against k dx (Eq. 20) as NumPy columns kdx, kbar_dx,
+    abs_error, phase_velocity, group_velocity; either ``kdx=[...]`` or ``n=N[, kdx_max=X]``."""
+    return _flatten(_need_core().curve(
+        kernel=kernel, stencil=stencil, q=q, dim=dim, lattice=lattice, theta=theta,
+        elevation=elevation, form=form, correction=correction, kdx=_list(kdx), n=n,
+        kdx_max=kdx_max))
+
+
+def kstar(*, kernel: str | None = None, stencil: str | None = None, q: float | None = None,
+          dim: int | None = None, lattice: str | None = None, theta: float = 0.0,
+          elevation: float = 0.0, form: str = "directional", correction: str = "none",
+          criterion: str = "abs", tol: float = 0.005, all_directions: bool = False,
+          kdx_max: float = _math.pi) -> dict:
+    """``sphdrp kstar``: the deviating point; keys as the JSON output (kstar_dx, ppw,
+    criterion, tol, kernel, q, dim, lattice, theta_deg, status, ...)."""
+    return _need_core().kstar(
+        kernel=kernel, stencil=stencil, q=q, dim=dim, lattice=lattice, theta=theta,
+        elevation=elevation, form=form, correction=correction, criterion=criterion, tol=tol,
+        all_directions=all_directions, kdx_max=kdx_max)
+
+
+def sweep(*, kernel: str = "cubic", dim: int | None = None, lattice: str | None = None,
+          theta: float = 0.0, elevation: float = 0.0, all_directions: bool = False,
+          form: str = "directional", correction: str = "none", criterion: str = "abs",
+          tol: float = 0.005, q_min: float = 0.5, q_max: float = 5.0, q_step: float = 0.01,
+          min_prominence: float = 0.005, threads: int = 0) -> dict:
+    """``sphdrp sweep``: NumPy columns q, kstar_dx, ppw, neighbours and the ``peaks`` list
+    (Figure 4)."""
+    return _flatten(_need_core().sweep(
+        kernel=kernel, dim=dim, lattice=lattice, theta=theta, elevation=elevation,
+        all_directions=all_directions, form=form, correction=correction, criterion=criterion,
+        tol=tol, q_min=q_min, q_max=q_max, q_step=q_step, min_prominence=min_prominence,
+        threads=threads))
+
+
+def __getattr__(name: str):
+    # sphdrp.Kernel and any further binding, resolved lazily so a missing module only
+    # fails when used.
+    if name.startswith("__"):
+        raise AttributeError(name)
+    if _core is not None and hasattr(_core, name):
+        return getattr(_core, name)
+    if name == "Kernel":
+        _need_core()
+    raise AttributeError(f"module 'sphdrp' has no attribute '{name}'")

@@ -1,0 +1,406 @@
+"""The figures of sphdrp: the paper's Figures 2, 3, 4 and 6, and the ones beyond it.
+
+Every function takes data already read (``sphdrp.io.Table`` or plain dicts of NumPy arrays,
+as returned by the bindings) and returns a Matplotlib figure; ``sphdrp.style.save`` writes it
+as PNG and SVG. Nothing here computes dispersion: the numbers come from the C++ tools.
+
+Notation (DESIGN.md): x = k dx, the modified wavenumber kbar dx of Eq. 20, the deviating
+point k* dx (smallest k dx where the criterion fails), PPW = 2 pi / (k dx), q = h/dx.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from . import style
+
+__all__ = [
+    "KDX_LABEL", "KBAR_LABEL", "curve_title", "kstar_from_samples",
+    "fig2", "fig3", "fig4", "fig6", "fig_stencils", "fig_polar", "fig_design",
+    "fig_duct_dispersion",
+]
+
+KDX_LABEL = r"$k\,\Delta x$ (rad per particle spacing)"
+KBAR_LABEL = r"$\bar{k}\,\Delta x$ (rad per particle spacing)"
+PAPER_KSTAR_Q102 = 0.372  # the paper's Section 4.1 value for the cubic spline at h = 1.02 dx
+
+_CRITERION_TEXT = {
+    "abs": r"$|\bar{k}\Delta x - k\Delta x| \leq %s$",
+    "phase": r"$|\bar{k}/k - 1| \leq %s$",
+    "group": r"$|\mathrm{d}\bar{k}/\mathrm{d}k - 1| \leq %s$",
+}
+
+
+def _col(data: Any, name: str) -> np.ndarray:
+    return np.asarray(data[name], dtype=float)
+
+
+def criterion_text(criterion: str = "abs", tol: float = 0.005) -> str:
+    fmt = _CRITERION_TEXT.get(criterion, criterion + " %s")
+    return f"{criterion} criterion " + fmt % f"{tol:g}"
+
+
+def curve_title(kernel: str, q: float | None, lattice: str, *, criterion: str = "abs",
+                tol: float = 0.005, theta: float = 0.0, form: str = "directional") -> str:
+    qpart = f", $h = {q:g}\\,\\Delta x$" if q is not None and not math.isnan(q) else ""
+    return (f"{kernel}{qpart}, {lattice} lattice, $\\theta = {theta:g}^\\circ$, {form} form\n"
+            + criterion_text(criterion, tol))
+
+
+def kstar_from_samples(data: Any, criterion: str = "abs", tol: float = 0.005) -> float | None:
+    """First sampled k dx where the criterion fails, linearly interpolated between samples.
+
+    A fallback for plotting curve files without the bindings; the library's bracketed root
+    (``sphdrp.kstar``) is the value to report. Returns None when the criterion holds on
+    every sample, 0 when it already fails at the first one.
+    """
+    x = _col(data, "kdx")
+    if criterion == "abs":
+        e = np.abs(_col(data, "abs_error"))
+    elif criterion == "phase":
+        e = np.abs(_col(data, "phase_velocity") - 1.0)
+    else:
+        e = np.abs(_col(data, "group_velocity") - 1.0)
+    bad = np.nonzero(e > tol)[0]
+    if len(bad) == 0:
+        return None
+    i = bad[0]
+    if i == 0:
+        return 0.0
+    x0, x1, e0, e1 = x[i - 1], x[i], e[i - 1], e[i]
+    return float(x0 + (tol - e0) * (x1 - x0) / (e1 - e0))
+
+
+def _mark_kstar(ax, kstar: float | None, y: float | None, color: str, label: str | None = None,
+                marker: str = "o"):
+    if kstar is None or kstar <= 0:
+        return
+    ax.axvline(kstar, color=color, lw=0.8, ls=":")
+    if y is not None:
+        ax.plot([kstar], [y], marker=marker, color=color, ms=7, mfc="white", mew=1.6,
+                ls="none", label=label, zorder=5)
+
+
+def _interp(data: Any, x: float) -> float:
+    return float(np.interp(x, _col(data, "kdx"), _col(data, "kbar_dx")))
+
+
+def _curve_axes(ax, xmax: float = math.pi):
+    ax.plot([0, xmax], [0, xmax], color=style.REFERENCE_COLOR, lw=1.0, ls="--",
+            label=r"exact: $\bar{k} = k$")
+    ax.set_xlim(0, xmax)
+    ax.set_xlabel(KDX_LABEL)
+    ax.set_ylabel(KBAR_LABEL)
+    ax.set_xticks([0, math.pi / 4, math.pi / 2, 3 * math.pi / 4, math.pi],
+                  ["0", r"$\pi/4$", r"$\pi/2$", r"$3\pi/4$", r"$\pi$"])
+
+
+def fig2(curve: Any, kstar_dx: float | None, *, kernel: str = "cubic", q: float = 1.02,
+         lattice: str = "square", criterion: str = "abs", tol: float = 0.005,
+         paper_kstar: float | None = PAPER_KSTAR_Q102, extra: Mapping[str, Any] | None = None,
+         extra_kstar: Mapping[str, float | None] | None = None, kstar_exact: bool = True):
+    """Figure 2: kbar dx against k dx with the line kbar = k and the deviating point.
+
+    ``curve`` holds columns kdx, kbar_dx, abs_error; ``extra`` adds curves (e.g. the 1D
+    line) by label. The lower panel shows the criterion's error with its tolerance band.
+    """
+    fig, axs = style.new_figure(2, 1, figsize=(6.4, 6.0), sharex=True,
+                                gridspec_kw={"height_ratios": [3, 1.3]})
+    ax, axe = axs[0, 0], axs[1, 0]
+    _curve_axes(ax)
+    approx = "" if kstar_exact else r"$\approx$"
+    main_label = f"{kernel}, {lattice}"
+    x = _col(curve, "kdx")
+    ax.plot(x, _col(curve, "kbar_dx"), color=style.color(0), label=main_label)
+    ks_label = None
+    if kstar_dx is not None and kstar_dx > 0:
+        ks_label = (f"deviating point $k^*\\Delta x$ = {approx}{kstar_dx:.3f} "
+                    f"(PPW {2 * math.pi / kstar_dx:.1f})")
+        _mark_kstar(ax, kstar_dx, _interp(curve, kstar_dx), style.color(0), ks_label)
+    if paper_kstar is not None:
+        ax.plot([paper_kstar], [paper_kstar], marker="x", color="black", ms=7, ls="none",
+                label=f"paper: $k^*\\Delta x$ = {paper_kstar:g}", zorder=6)
+    for i, (label, data) in enumerate((extra or {}).items(), start=1):
+        c = style.color(i)
+        ax.plot(_col(data, "kdx"), _col(data, "kbar_dx"), color=c, ls=style.LINESTYLES[i % 4],
+                label=label)
+        ks = (extra_kstar or {}).get(label)
+        if ks:
+            _mark_kstar(ax, ks, _interp(data, ks), c,
+                        f"$k^*\\Delta x$ = {approx}{ks:.3f} ({label})", marker="s")
+        axe.plot(_col(data, "kdx"), _col(data, "abs_error"), color=c, ls=style.LINESTYLES[i % 4])
+    ax.set_ylim(0, math.pi)
+    ax.set_title(f"Figure 2: asymptotic dispersion relation\n"
+                 + curve_title(kernel, q, lattice, criterion=criterion, tol=tol))
+    ax.legend(loc="upper left")
+    # Zoomed error panel: where the criterion fails.
+    axe.plot(x, _col(curve, "abs_error"), color=style.color(0))
+    axe.axhspan(-tol, tol, color=style.color(2), alpha=0.15, lw=0,
+                label=f"tolerance $\\pm${tol:g}")
+    if kstar_dx:
+        axe.axvline(kstar_dx, color=style.color(0), lw=0.8, ls=":")
+    axe.set_ylabel(r"$\bar{k}\Delta x - k\Delta x$ (rad)")
+    axe.set_xlabel(KDX_LABEL)
+    lim = max(4 * tol, 0.05)
+    axe.set_ylim(-lim * 2, lim / 2)
+    axe.legend(loc="lower left")
+    return fig
+
+
+def fig3(curves: Mapping[float, Any], kstars: Mapping[float, float | None] | None = None, *,
+         kernel: str = "cubic", lattice: str = "square", criterion: str = "abs",
+         tol: float = 0.005, kstar_exact: bool = True):
+    """Figure 3: kbar dx against k dx for several h = q dx; deviating points marked."""
+    fig, axs = style.new_figure(1, 1, figsize=(6.4, 5.0))
+    ax = axs[0, 0]
+    _curve_axes(ax)
+    approx = "" if kstar_exact else r"$\approx$"
+    for i, (q, data) in enumerate(sorted(curves.items())):
+        c = style.color(i)
+        ks = (kstars or {}).get(q)
+        lab = f"$h = {q:g}\\,\\Delta x$"
+        if ks:
+            lab += f", $k^*\\Delta x$ = {approx}{ks:.3f}"
+        ax.plot(_col(data, "kdx"), _col(data, "kbar_dx"), color=c, label=lab)
+        if ks:
+            _mark_kstar(ax, ks, _interp(data, ks), c)
+    ax.set_ylim(0, math.pi)
+    ax.set_title("Figure 3: the dispersion relation for several smoothing lengths\n"
+                 + curve_title(kernel, None, lattice, criterion=criterion, tol=tol))
+    ax.legend(loc="upper left")
+    return fig
+
+
+#: Figure 4's claims in the paper's text (Section 4.2).
+PAPER_NO_NEIGHBOUR = (0.0, 0.5)
+PAPER_ZERO_RANGES = ((0.5, 1.0), (1.89, 2.0))
+PAPER_PEAK_CHOICES = (1.02, 2.02, 3.02, 4.02)
+
+
+def fig4(sweeps: Mapping[str, Any], peaks: Mapping[str, Sequence[Mapping[str, float]]] | None = None,
+         *, kernel: str = "cubic", criterion: str = "abs", tol: float = 0.005,
+         show_paper: bool = True):
+    """Figure 4: k* dx against q = h/dx, one panel per lattice, with peaks and the paper's
+    stated ranges (no neighbour for q <= 0.5; k* dx = 0 claimed on (0.5, 1] and [1.89, 2])."""
+    n = len(sweeps)
+    fig, axs = style.new_figure(n, 1, figsize=(7.0, 2.9 * n + 0.6), sharex=True)
+    for i, (label, data) in enumerate(sweeps.items()):
+        ax = axs[i, 0]
+        qv, ks = _col(data, "q"), _col(data, "kstar_dx")
+        if show_paper:
+            ax.axvspan(*PAPER_NO_NEIGHBOUR, color="0.85", lw=0,
+                       label=r"no neighbour ($q \leq 0.5$)")
+            for j, (a, b) in enumerate(PAPER_ZERO_RANGES):
+                ax.axvspan(a, b, facecolor="none", edgecolor=style.color(1), hatch="///",
+                           lw=0, alpha=0.6,
+                           label=r"paper: $k^*\Delta x = 0$" if j == 0 else None)
+            for j, qp in enumerate(PAPER_PEAK_CHOICES):
+                ax.axvline(qp, color="0.4", lw=0.7, ls=":",
+                           label="paper's runs, $q$ = 1.02, 2.02, 3.02, 4.02" if j == 0 else None)
+        ax.plot(qv, ks, color=style.color(0), lw=1.2, label=f"{kernel}, {label}")
+        pk = list((peaks or {}).get(label, []))
+        if pk:
+            px = [p["q"] for p in pk]
+            py = [p["kstar_dx"] for p in pk]
+            ax.plot(px, py, "v", color=style.color(1), ms=6, label="peaks")
+            for a, b in zip(px[:6], py[:6]):
+                ax.annotate(f"{a:.3g}: {b:.3f}", (a, b), textcoords="offset points",
+                            xytext=(4, 5), fontsize=7.5)
+        ax.set_ylabel(r"$k^*\Delta x$ (rad)")
+        ax.set_xlim(0, max(5.0, float(np.nanmax(qv)) if len(qv) else 5.0))
+        top = float(np.nanmax(ks)) if len(ks) else 1.0
+        ax.set_ylim(0, max(0.1, 1.18 * top))
+        ax.legend(loc="upper right", ncols=2)
+        ax.set_title(label, loc="left", fontsize=9.5)
+    axs[-1, 0].set_xlabel(r"$q = h/\Delta x$ (smoothing length in particle spacings)")
+    fig.suptitle(f"Figure 4: deviating point against smoothing length, {kernel}, "
+                 + criterion_text(criterion, tol), fontsize=10.5)
+    return fig
+
+
+def _pulse_window(t: np.ndarray, p: np.ndarray, frac: float = 1e-3, pad: float = 0.3):
+    big = np.nonzero(np.abs(p) > frac * np.nanmax(np.abs(p)))[0]
+    if len(big) == 0:
+        return float(t[0]), float(t[-1])
+    a, b = float(t[big[0]]), float(t[big[-1]])
+    w = b - a
+    return max(float(t[0]), a - pad * w), min(float(t[-1]), b + pad * w)
+
+
+def fig6(runs: Sequence[Mapping[str, Any]], *, kernel: str = "cubic", probe: int = 0):
+    """Figure 6: centre-probe pressure against the exact solution for each h, with the
+    waveform the dispersion analysis predicts (FFT of the incident pulse propagated with
+    the numerical wavenumber) overlaid.
+
+    ``runs`` items: {"q": float, "probe": table with t,p,p_exact,p_predicted,
+    "summary": dict or None}.
+    """
+    runs = sorted(runs, key=lambda r: r["q"])
+    n = len(runs)
+    ncols = 2 if n > 1 else 1
+    nrows = (n + ncols - 1) // ncols
+    fig, axs = style.new_figure(nrows, ncols, figsize=(4.0 * ncols + 0.8, 2.9 * nrows + 0.6),
+                                sharey=True)
+    for k, run in enumerate(runs):
+        ax = axs[k // ncols, k % ncols]
+        d = run["probe"]
+        t = _col(d, "t") * 1e3
+        pe = _col(d, "p_exact")
+        ax.plot(t, pe, color="black", lw=2.2, alpha=0.35, label="exact")
+        ax.plot(t, _col(d, "p"), color=style.color(k), lw=1.3, label="SPH")
+        if "p_predicted" in d:
+            ax.plot(t, _col(d, "p_predicted"), color=style.color(k), lw=1.0, ls="--",
+                    label="predicted by the dispersion analysis")
+        a, b = _pulse_window(t, pe)
+        ax.set_xlim(a, b)
+        title = f"$h = {run['q']:g}\\,\\Delta x$"
+        err = run.get("rel_l2_error")
+        if err is not None:
+            title += f": rel. $L_2$ error {err:.3g}"
+        pdiff = run.get("prediction_rel_diff")
+        if pdiff is not None:
+            title += f"\nprediction differs by {pdiff:.2g}"
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("time $t$ (ms)")
+        if k % ncols == 0:
+            ax.set_ylabel("pressure $p$ (Pa)")
+        if k == 0:
+            ax.legend(loc="upper left", fontsize=7.5)
+    for k in range(n, nrows * ncols):
+        axs[k // ncols, k % ncols].set_visible(False)
+    fig.suptitle(f"Figure 6: pressure at the duct's centre probe, {kernel} kernel", fontsize=10.5)
+    return fig
+
+
+def fig_stencils(curves: Mapping[str, Any], *, fd_names: Sequence[str] = (), lattice: str = "line",
+                 tol: float = 0.005, ppw_range: tuple[float, float] = (2.0, 40.0)):
+    """Beyond the paper: SPH kernels beside finite-difference stencils. Phase and group
+    velocity errors |c/c0 - 1| against points per wavelength PPW = 2 pi / (k dx)."""
+    fig, axs = style.new_figure(1, 2, figsize=(10.0, 4.4), sharey=True)
+    fd = set(fd_names)
+    isph = ifd = 0
+    for name, data in curves.items():
+        x = _col(data, "kdx")
+        ok = x > 0
+        ppw = 2 * math.pi / x[ok]
+        if name in fd:
+            c, ls = style.color(4 + ifd), "--"
+            ifd += 1
+        else:
+            c, ls = style.color(isph), "-"
+            isph += 1
+        for ax, col in zip(axs[0], ("phase_velocity", "group_velocity")):
+            err = np.abs(_col(data, col)[ok] - 1.0)
+            err = np.where(err > 0, err, np.nan)
+            ax.loglog(ppw, err, color=c, ls=ls, label=name)
+    for ax, what in zip(axs[0], ("phase", "group")):
+        ax.axhline(tol, color=style.REFERENCE_COLOR, lw=0.8, ls=":")
+        ax.text(ppw_range[1], tol, f" {tol:g}", va="bottom", ha="right", fontsize=7.5,
+                color=style.REFERENCE_COLOR)
+        ax.set_xlim(*ppw_range)
+        ax.set_ylim(1e-7, 2.0)
+        ax.set_xlabel(r"points per wavelength, PPW $= 2\pi/(k\Delta x)$")
+        ax.set_title(f"{what} velocity error", fontsize=9.5)
+        ax.invert_xaxis()
+    axs[0, 0].set_ylabel(r"$|c/c_0 - 1|$ (relative speed error)")
+    axs[0, 0].legend(loc="lower left", fontsize=7.5, ncols=2)
+    fig.suptitle(f"SPH kernels (solid) and finite-difference stencils (dashed), {lattice} "
+                 "lattice, along x", fontsize=10.5)
+    return fig
+
+
+def fig_polar(theta_deg: np.ndarray, series: Mapping[str, np.ndarray], *,
+              quantity: str = r"$k^*\Delta x$ (rad)", title: str = "",
+              second: Mapping[str, np.ndarray] | None = None,
+              second_quantity: str = r"$c/c_0$"):
+    """Beyond the paper: 2D anisotropy as polar plots against the propagation direction
+    theta: the deviating point k* dx(theta) and, if given, a second quantity (for example
+    the phase-velocity ratio at a fixed points per wavelength)."""
+    from matplotlib import pyplot as plt  # noqa: F401 (style.new_figure imports it)
+    ncols = 2 if second else 1
+    style.apply()
+    import matplotlib.pyplot as mplt
+    fig = mplt.figure(figsize=(5.2 * ncols, 5.0), layout="constrained")
+    th = np.radians(np.asarray(theta_deg, dtype=float))
+    for j, (data, qlab) in enumerate([(series, quantity)] + ([(second, second_quantity)]
+                                                              if second else [])):
+        ax = fig.add_subplot(1, ncols, j + 1, projection="polar")
+        for i, (label, r) in enumerate(data.items()):
+            ax.plot(th, np.asarray(r, dtype=float), color=style.color(i), label=label)
+        ax.set_title(qlab + r" against direction $\theta$ (degrees)", fontsize=9.5, pad=14)
+        ax.set_rlabel_position(112.5)
+        if j == 0:
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.06), ncols=2, fontsize=7.5)
+    if title:
+        fig.suptitle(title, fontsize=10.5)
+    return fig
+
+
+def fig_design(kernels: Sequence[Mapping[str, Any]], *, lattice: str = "square",
+               criterion: str = "abs", tol: float = 0.005):
+    """Beyond the paper: designed kernels beside the cubic spline. Left, the normalised
+    shape W(r) dx^d against r/dx; right, kbar dx against k dx with the deviating points.
+
+    Items: {"name", "r" (r/dx), "W" (values), "curve" (table), "kstar" (float or None)}.
+    """
+    fig, axs = style.new_figure(1, 2, figsize=(10.0, 4.4))
+    ax0, ax1 = axs[0, 0], axs[0, 1]
+    _curve_axes(ax1)
+    for i, k in enumerate(kernels):
+        c = style.color(i)
+        ax0.plot(k["r"], k["W"], color=c, label=k["name"])
+        ks = k.get("kstar")
+        lab = k["name"] + (f", $k^*\\Delta x$ = {ks:.3f}" if ks else "")
+        ax1.plot(_col(k["curve"], "kdx"), _col(k["curve"], "kbar_dx"), color=c, label=lab)
+        if ks:
+            _mark_kstar(ax1, ks, _interp(k["curve"], ks), c)
+    ax0.axhline(0, color="0.5", lw=0.6)
+    ax0.set_xlabel(r"$r/\Delta x$ (distance in particle spacings)")
+    ax0.set_ylabel(r"$W(r)\,\Delta x^d$ (normalised kernel)")
+    ax0.set_title("kernel shape", fontsize=9.5)
+    ax0.legend(loc="upper right", fontsize=7.5)
+    ax1.set_ylim(0, math.pi)
+    ax1.legend(loc="upper left", fontsize=7.5)
+    ax1.set_title("dispersion relation along x", fontsize=9.5)
+    fig.suptitle(f"Designed kernels, {lattice} lattice, " + criterion_text(criterion, tol),
+                 fontsize=10.5)
+    return fig
+
+
+def fig_duct_dispersion(measured: Any, *, x: str | None = None, title: str = ""):
+    """Beyond the paper: the phase speed measured in the duct (cross-spectrum of two probes)
+    against the theoretical curve of the dispersion analysis. Plots every other numeric
+    column of ``measured`` against the frequency-like column ``x``."""
+    cols = list(measured.columns if hasattr(measured, "columns") else measured.keys())
+    if x is None:
+        for cand in ("f_hz", "frequency_hz", "frequency", "f", "kdx"):
+            if cand in cols:
+                x = cand
+                break
+        else:
+            x = cols[0]
+    fig, axs = style.new_figure(1, 1)
+    ax = axs[0, 0]
+    xv = _col(measured, x)
+    j = 0
+    for name in cols:
+        if name == x:
+            continue
+        try:
+            y = _col(measured, name)
+        except (TypeError, ValueError):
+            continue
+        is_theory = any(s in name for s in ("theor", "predict", "analysis"))
+        ax.plot(xv, y, ls="--" if is_theory else "-", marker=None if is_theory else "o", ms=3,
+                color=style.color(j), label=name.replace("_", " "))
+        j += 1
+    ax.set_xlabel({"f_hz": "frequency $f$ (Hz)", "frequency_hz": "frequency $f$ (Hz)",
+                   "frequency": "frequency $f$ (Hz)", "f": "frequency $f$ (Hz)",
+                   "kdx": KDX_LABEL}.get(x, x))
+    ax.set_ylabel("phase speed (as given in the file)")
+    ax.legend()
+    ax.set_title(title or "duct: measured against theoretical phase speed")
+    return fig

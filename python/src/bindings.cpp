@@ -1,0 +1,303 @@
+// sphdrp._core: the Python face of sphdrp::api (the same request -> result -> document path the
+// `sphdrp` command line takes), plus the Kernel value type of sphdrp::core with NumPy in/out.
+//
+// Each subcommand is one function whose keyword arguments are the subcommand's options
+// (`--all-directions` -> all_directions, `--kdx-max` -> kdx_max, `--theta` -> theta, ...).
+// A function returns the api::Document as Python objects: the JSON output's members, with the
+// table as a dict of NumPy columns. Numbers are the very doubles the library computed (the CLI
+// prints them with fmt "{}", the shortest round-trip form, so both agree to the last digit);
+// non-finite values become None, as they become null in the JSON output.
+//
+// Errors: std::invalid_argument and std::runtime_error (bad input: option out of range, unknown
+// name, bad kernel file) raise ValueError with the library's one-line message, which is the
+// line the CLI prints after "sphdrp <subcommand>: ". The computation runs without the GIL.
+
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "sphdrp/api/analysis.hpp"
+#include "sphdrp/api/document.hpp"
+#include "sphdrp/kernels/kernel.hpp"
+
+namespace py = pybind11;
+using sphdrp::api::Json;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+py::object to_python(const Json& v) {
+  switch (v.type()) {
+    case Json::value_t::null: return py::none();
+    case Json::value_t::boolean: return py::bool_(v.get<bool>());
+    case Json::value_t::number_integer: return py::int_(v.get<std::int64_t>());
+    case Json::value_t::number_unsigned: return py::int_(v.get<std::uint64_t>());
+    case Json::value_t::number_float: {
+      const double d = v.get<double>();
+      if (!std::isfinite(d)) return py::none();
+      return py::float_(d);
+    }
+    case Json::value_t::string: return py::str(v.get<std::string>());
+    case Json::value_t::array: {
+      py::list l;
+      for (const auto& e : v) l.append(to_python(e));
+      return l;
+    }
+    case Json::value_t::object: {
+      py::dict d;
+      for (auto it = v.begin(); it != v.end(); ++it) d[py::str(it.key())] = to_python(it.value());
+      return d;
+    }
+    default: return py::none();
+  }
+}
+
+/// A table column: float64 array when every cell is a number or null (null -> NaN), else a list.
+py::object column(const sphdrp::api::Table& t, std::size_t c) {
+  bool numeric = true;
+  for (const auto& row : t.rows) {
+    const Json& cell = row[c];
+    if (!(cell.is_number() || cell.is_null())) { numeric = false; break; }
+  }
+  if (numeric) {
+    py::array_t<double> a(static_cast<py::ssize_t>(t.rows.size()));
+    auto m = a.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      const Json& cell = t.rows[i][c];
+      m(static_cast<py::ssize_t>(i)) = cell.is_null() ? std::nan("") : cell.get<double>();
+    }
+    return a;
+  }
+  py::list l;
+  for (const auto& row : t.rows) l.append(to_python(row[c]));
+  return l;
+}
+
+/// {"metadata": ..., fields..., <table_name>: {column: array}, extra..., "table": name}.
+py::dict to_python(const sphdrp::api::Document& doc) {
+  py::dict d;
+  d["metadata"] = to_python(doc.metadata);
+  for (auto it = doc.fields.begin(); it != doc.fields.end(); ++it) d[py::str(it.key())] = to_python(it.value());
+  if (!doc.table_name.empty()) {
+    py::dict cols;
+    for (std::size_t c = 0; c < doc.table.columns.size(); ++c) cols[py::str(doc.table.columns[c])] = column(doc.table, c);
+    d[py::str(doc.table_name)] = cols;
+    d["table"] = py::str(doc.table_name);
+  }
+  for (auto it = doc.extra.begin(); it != doc.extra.end(); ++it) d[py::str(it.key())] = to_python(it.value());
+  return d;
+}
+
+/// Runs f without the GIL (it touches no Python object).
+template <class F> auto nogil(F&& f) {
+  py::gil_scoped_release release;
+  return f();
+}
+
+sphdrp::api::OperatorRequest operator_request(const std::optional<std::string>& kernel,
+                                              const std::optional<std::string>& stencil, std::optional<double> q,
+                                              std::optional<int> dim, const std::optional<std::string>& lattice,
+                                              double theta, double elevation, const std::string& form,
+                                              const std::string& correction) {
+  sphdrp::api::OperatorRequest r;
+  if (kernel) r.kernel = *kernel;
+  if (stencil) r.stencil = *stencil;
+  r.q = q;
+  r.dim = dim;
+  r.lattice = lattice;
+  r.theta_deg = theta;
+  r.elevation_deg = elevation;
+  r.form = form;
+  r.correction = correction;
+  return r;
+}
+
+std::string command_line(const std::string& call) { return "python: sphdrp." + call; }
+
+py::array_t<double> vectorise(const py::array_t<double, py::array::forcecast>& x,
+                              const std::function<double(double)>& f) {
+  py::array_t<double> out(x.request().shape);
+  const auto n = x.size();
+  const double* in = x.data();
+  double* o = out.mutable_data();
+  for (py::ssize_t i = 0; i < n; ++i) o[i] = f(in[i]);
+  return out;
+}
+
+} // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "sphdrp: dispersion analysis of SPH kernels (the C++ library behind the `sphdrp` command)";
+  m.attr("__version__") = sphdrp::api::version();
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const std::runtime_error& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  // ---- kernels ------------------------------------------------------------------------------
+  m.def(
+      "kernels",
+      []() {
+        auto list = nogil([] { return sphdrp::api::list_kernels(); });
+        return to_python(sphdrp::api::kernels_document(list, command_line("kernels()")));
+      },
+      "`sphdrp kernels list --format json`: the built-in kernels, their support factor, source and "
+      "normalisation per dimension.");
+
+  m.def(
+      "kernels_eval",
+      [](const std::string& kernel, int dim, const std::vector<double>& at) {
+        sphdrp::api::KernelEvalRequest req;
+        req.kernel = kernel;
+        req.dim = dim;
+        req.at = at;
+        auto samples = nogil([&] { return sphdrp::api::kernel_eval(req); });
+        return to_python(sphdrp::api::kernel_eval_document(req, samples, command_line("kernels_eval(...)")));
+      },
+      py::kw_only(), py::arg("kernel") = "cubic", py::arg("dim") = 2, py::arg("at"),
+      "`sphdrp kernels eval --kernel K --dim D --at q1,q2,...`: columns q, w, dwdq "
+      "(normalised kernel W and dW/dr at r = q, h = 1).");
+
+  // ---- curve --------------------------------------------------------------------------------
+  m.def(
+      "curve",
+      [](const std::optional<std::string>& kernel, const std::optional<std::string>& stencil, std::optional<double> q,
+         std::optional<int> dim, const std::optional<std::string>& lattice, double theta, double elevation,
+         const std::string& form, const std::string& correction, const std::optional<std::vector<double>>& kdx,
+         std::optional<int> n, std::optional<double> kdx_max) {
+        sphdrp::api::CurveRequest req;
+        req.op = operator_request(kernel, stencil, q, dim, lattice, theta, elevation, form, correction);
+        if (kdx) {
+          if (n || kdx_max) throw std::invalid_argument("--kdx: give either --kdx or --n [--kdx-max], not both");
+          req.kdx = *kdx;
+          if (req.kdx.empty()) throw std::invalid_argument("--kdx: the list is empty; give values in (0, pi]");
+        }
+        if (n) req.n = *n;
+        if (kdx_max) req.kdx_max = *kdx_max;
+        auto r = nogil([&] { return sphdrp::api::curve(req); });
+        return to_python(sphdrp::api::curve_document(r, command_line("curve(...)")));
+      },
+      py::kw_only(), py::arg("kernel") = py::none(), py::arg("stencil") = py::none(), py::arg("q") = py::none(),
+      py::arg("dim") = py::none(), py::arg("lattice") = py::none(), py::arg("theta") = 0.0,
+      py::arg("elevation") = 0.0, py::arg("form") = "directional", py::arg("correction") = "none",
+      py::arg("kdx") = py::none(), py::arg("n") = py::none(), py::arg("kdx_max") = py::none(),
+      "`sphdrp curve`: kbar dx against k dx (Eq. 20). Table columns kdx, kbar_dx, abs_error, "
+      "phase_velocity, group_velocity (velocities as ratios to c0).");
+
+  // ---- kstar --------------------------------------------------------------------------------
+  m.def(
+      "kstar",
+      [](const std::optional<std::string>& kernel, const std::optional<std::string>& stencil, std::optional<double> q,
+         std::optional<int> dim, const std::optional<std::string>& lattice, double theta, double elevation,
+         const std::string& form, const std::string& correction, const std::string& criterion, double tol,
+         bool all_directions, double kdx_max) {
+        sphdrp::api::KstarRequest req;
+        req.op = operator_request(kernel, stencil, q, dim, lattice, theta, elevation, form, correction);
+        req.criterion = criterion;
+        req.tol = tol;
+        req.all_directions = all_directions;
+        req.kdx_max = kdx_max;
+        auto r = nogil([&] { return sphdrp::api::kstar(req); });
+        return to_python(sphdrp::api::kstar_document(r, command_line("kstar(...)")));
+      },
+      py::kw_only(), py::arg("kernel") = py::none(), py::arg("stencil") = py::none(), py::arg("q") = py::none(),
+      py::arg("dim") = py::none(), py::arg("lattice") = py::none(), py::arg("theta") = 0.0,
+      py::arg("elevation") = 0.0, py::arg("form") = "directional", py::arg("correction") = "none",
+      py::arg("criterion") = "abs", py::arg("tol") = 0.005, py::arg("all_directions") = false,
+      py::arg("kdx_max") = kPi,
+      "`sphdrp kstar`: the deviating point k*dx, the smallest k dx where the criterion fails.");
+
+  // ---- sweep --------------------------------------------------------------------------------
+  m.def(
+      "sweep",
+      [](const std::string& kernel, std::optional<int> dim, const std::optional<std::string>& lattice, double theta,
+         double elevation, bool all_directions, const std::string& form, const std::string& correction,
+         const std::string& criterion, double tol, double q_min, double q_max, double q_step, double min_prominence,
+         unsigned threads) {
+        sphdrp::api::SweepRequest req;
+        req.kernel = kernel;
+        req.dim = dim;
+        req.lattice = lattice;
+        req.theta_deg = theta;
+        req.elevation_deg = elevation;
+        req.all_directions = all_directions;
+        req.form = form;
+        req.correction = correction;
+        req.criterion = criterion;
+        req.tol = tol;
+        req.q_min = q_min;
+        req.q_max = q_max;
+        req.q_step = q_step;
+        req.min_prominence = min_prominence;
+        req.threads = threads;
+        auto s = nogil([&] { return sphdrp::api::run_sweep(req); });
+        return to_python(sphdrp::api::sweep_document(s, command_line("sweep(...)")));
+      },
+      py::kw_only(), py::arg("kernel") = "cubic", py::arg("dim") = py::none(), py::arg("lattice") = py::none(),
+      py::arg("theta") = 0.0, py::arg("elevation") = 0.0, py::arg("all_directions") = false,
+      py::arg("form") = "directional", py::arg("correction") = "none", py::arg("criterion") = "abs",
+      py::arg("tol") = 0.005, py::arg("q_min") = 0.5, py::arg("q_max") = 5.0, py::arg("q_step") = 0.01,
+      py::arg("min_prominence") = 0.005, py::arg("threads") = 0u,
+      "`sphdrp sweep`: k*dx against q = h/dx (Figure 4). Table columns q, kstar_dx, ppw, neighbours; "
+      "`peaks` lists the local maxima.");
+
+  // ---- the Kernel value type ------------------------------------------------------------------
+  py::class_<sphdrp::Kernel>(m, "Kernel",
+                             "An SPH kernel W(r, h) = sigma_d / h^d w(r/h), normalised over its actual support "
+                             "(built-in name or kernel file).")
+      .def(py::init([](const std::string& name_or_path) { return sphdrp::resolve_kernel(name_or_path); }),
+           py::arg("name"))
+      .def_property_readonly("name", &sphdrp::Kernel::name)
+      .def_property_readonly("support_factor", &sphdrp::Kernel::support_factor)
+      .def_property_readonly("source", &sphdrp::Kernel::source)
+      .def_property_readonly("design_q", &sphdrp::Kernel::design_q)
+      .def_property_readonly("design_lattice", &sphdrp::Kernel::design_lattice)
+      .def("supports_dim", &sphdrp::Kernel::supports_dim, py::arg("dim"))
+      .def("sigma", &sphdrp::Kernel::sigma, py::arg("dim"), "sigma_d in W = sigma_d/h^d w(r/h)")
+      .def("sigma_text", &sphdrp::Kernel::sigma_text, py::arg("dim"))
+      .def("support_radius", &sphdrp::Kernel::support_radius, py::arg("h"))
+      .def(
+          "w",
+          [](const sphdrp::Kernel& k, const py::array_t<double, py::array::forcecast>& q, int dim) {
+            if (!k.supports_dim(dim)) (void)k.sigma(dim); // throws the library's message
+            return vectorise(q, [&](double x) { return k.w(x, dim); });
+          },
+          py::arg("q"), py::arg("dim"), "The shape w(q) (unnormalised), elementwise.")
+      .def(
+          "dwdq",
+          [](const sphdrp::Kernel& k, const py::array_t<double, py::array::forcecast>& q, int dim) {
+            if (!k.supports_dim(dim)) (void)k.sigma(dim);
+            return vectorise(q, [&](double x) { return k.dwdq(x, dim); });
+          },
+          py::arg("q"), py::arg("dim"), "dw/dq (unnormalised), elementwise.")
+      .def(
+          "value",
+          [](const sphdrp::Kernel& k, const py::array_t<double, py::array::forcecast>& r, double h, int dim) {
+            return vectorise(r, [&](double x) { return k.value(x, h, dim); });
+          },
+          py::arg("r"), py::arg("h"), py::arg("dim"), "W(r, h) in dimension dim, elementwise.")
+      .def(
+          "derivative",
+          [](const sphdrp::Kernel& k, const py::array_t<double, py::array::forcecast>& r, double h, int dim) {
+            return vectorise(r, [&](double x) { return k.derivative(x, h, dim); });
+          },
+          py::arg("r"), py::arg("h"), py::arg("dim"), "dW/dr (r, h) in dimension dim, elementwise.")
+      .def("__repr__", [](const sphdrp::Kernel& k) { return fmt::format("<sphdrp.Kernel '{}'>", k.name()); });
+
+  m.def("builtin_kernel_names", &sphdrp::builtin_kernel_names);
+}
