@@ -153,12 +153,18 @@ double Kernel::sigma(int dim) const {
 
 double Kernel::value(double r, double h, int dim) const {
   if (!(h > 0.0)) throw std::invalid_argument(fmt::format("h: {} must be > 0", h));
-  return sigma(dim) / std::pow(h, dim) * shape_->w(std::abs(r) / h, dim);
+  // Zero at and beyond kappa h exactly as the neighbour search sees it (r / h can round to
+  // just below kappa at r = kappa h, which matters for the truncated Gaussian).
+  const double s = sigma(dim); // validates dim first
+  if (std::abs(r) >= support_radius(h)) return 0.0;
+  return s / std::pow(h, dim) * shape_->w(std::abs(r) / h, dim);
 }
 
 double Kernel::derivative(double r, double h, int dim) const {
   if (!(h > 0.0)) throw std::invalid_argument(fmt::format("h: {} must be > 0", h));
-  return sigma(dim) / std::pow(h, dim + 1) * shape_->dwdq(std::abs(r) / h, dim);
+  const double s = sigma(dim);
+  if (std::abs(r) >= support_radius(h)) return 0.0; // see value()
+  return s / std::pow(h, dim + 1) * shape_->dwdq(std::abs(r) / h, dim);
 }
 
 std::vector<std::string> builtin_kernel_names() {
