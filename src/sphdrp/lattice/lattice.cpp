@@ -59,7 +59,12 @@ std::vector<Offset> Lattice::neighbours(double radius) const {
       const double s3 = std::sqrt(3.0) / 2.0;
       const int nj = static_cast<int>(std::ceil(radius / s3)) + 1;
       for (int j = -nj; j <= nj; ++j)
-        for (int i = -n - nj; i <= n + nj; ++i) push(i + 0.5 * j, s3 * j, 0);
+        for (int i = -n - nj; i <= n + nj; ++i) {
+          // |x|^2 = i^2 + i j + j^2 exactly: summing the rounded coordinates' squares would put
+          // some members of a shell (e.g. r = 1, 2, 3) just inside the radius and others not.
+          const double r2 = static_cast<double>(i * i + i * j + j * j);
+          if (r2 > 0.0 && r2 < r2max) out.push_back({{i + 0.5 * j, s3 * j, 0.0}, std::sqrt(r2)});
+        }
       break;
     }
     case LatticeKind::cubic:
