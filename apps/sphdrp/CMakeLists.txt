@@ -1,0 +1,16 @@
+# The `sphdrp` command line: one cmd_<name>.cpp per subcommand, each exposing
+# `void register_<name>(CLI::App&)` (listed in main.cpp). To add a subcommand, add its file
+# to this list and its register call to main.cpp.
+add_executable(sphdrp
+  main.cpp
+  common.cpp
+  cmd_kernels.cpp
+  cmd_curve.cpp
+  cmd_kstar.cpp
+  cmd_sweep.cpp
+)
+find_package(CLI11 QUIET CONFIG) # Debian's libcli11-dev is header-only; the config is optional
+target_link_libraries(sphdrp PRIVATE sphdrp::api sphdrp::core fmt::fmt sphdrp_warnings)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(sphdrp PRIVATE CLI11::CLI11)
+endif()

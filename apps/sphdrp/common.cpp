@@ -1,0 +1,250 @@
+#include "common.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+namespace sphdrp::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string& command_line_storage() {
+  static std::string s = "sphdrp";
+  return s;
+}
+
+std::string shell_quote(const std::string& a) {
+  if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.,/=:+%@") ==
+                        std::string::npos)
+    return a;
+  std::string q = "'";
+  for (char c : a) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  return q + "'";
+}
+
+void write_all(int fd, const std::string& text, const std::string& what) {
+  const char* p = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(fmt::format("--out: cannot write '{}': {}", what, std::strerror(errno)));
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+
+/// Writes text to a fresh temporary file in `dir` and returns its path.
+fs::path write_temp(const fs::path& dir, const std::string& stem, const std::string& text) {
+  std::string tmpl = (dir / ("." + stem + ".tmp-XXXXXX")).string();
+  std::vector<char> buf(tmpl.begin(), tmpl.end());
+  buf.push_back('\0');
+  const int fd = ::mkstemp(buf.data());
+  if (fd < 0)
+    throw std::runtime_error(fmt::format("--out: cannot create a file in '{}': {}", dir.string(), std::strerror(errno)));
+  const fs::path tmp(buf.data());
+  try {
+    write_all(fd, text, tmp.string());
+    if (::fchmod(fd, 0644) != 0) { /* keep mkstemp's 0600 if chmod fails */ }
+    if (::close(fd) != 0)
+      throw std::runtime_error(fmt::format("--out: cannot close '{}': {}", tmp.string(), std::strerror(errno)));
+  } catch (...) {
+    ::close(fd);
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+  return tmp;
+}
+
+fs::path parent_dir(const fs::path& p) {
+  const fs::path d = p.parent_path();
+  return d.empty() ? fs::path(".") : d;
+}
+
+} // namespace
+
+const std::string& command_line() { return command_line_storage(); }
+
+void set_command_line(int argc, char** argv) {
+  std::string s = "sphdrp";
+  for (int i = 1; i < argc; ++i) s += " " + shell_quote(argv[i]);
+  command_line_storage() = s;
+}
+
+void add_output_options(CLI::App& sub, OutputOptions& o) {
+  sub.add_option("--format", o.format, "output format: csv (with '# ' metadata lines), json (key \"metadata\"), text")
+      ->check(CLI::IsMember({"csv", "json", "text"}))
+      ->capture_default_str();
+  sub.add_option("--out", o.out,
+                 "write to FILE (atomically: a temporary file in the same directory, then rename; "
+                 "nothing is left on error); default: stdout");
+}
+
+void write_output(const std::string& text, const std::string& path) {
+  if (path.empty()) {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::fflush(stdout);
+    return;
+  }
+  const fs::path target(path);
+  const fs::path dir = parent_dir(target);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error(fmt::format("--out: directory '{}' does not exist", dir.string()));
+  if (fs::is_directory(target, ec))
+    throw std::runtime_error(fmt::format("--out: '{}' is a directory; give a file name", path));
+  const fs::path tmp = write_temp(dir, target.filename().string(), text);
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    std::error_code ec2;
+    fs::remove(tmp, ec2);
+    throw std::runtime_error(fmt::format("--out: cannot rename into '{}': {}", path, ec.message()));
+  }
+}
+
+void write_files_atomically(const std::string& dir_name, const std::vector<std::pair<std::string, std::string>>& files) {
+  const fs::path dir(dir_name.empty() ? std::string("out") : dir_name);
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw std::runtime_error(fmt::format("--out: '{}' exists and is not a directory", dir.string()));
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(fmt::format("--out: cannot create directory '{}': {}", dir.string(), ec.message()));
+  std::string tmpl = (dir / ".sphdrp-tmp-XXXXXX").string();
+  std::vector<char> buf(tmpl.begin(), tmpl.end());
+  buf.push_back('\0');
+  if (::mkdtemp(buf.data()) == nullptr)
+    throw std::runtime_error(fmt::format("--out: cannot create a directory in '{}': {}", dir.string(), std::strerror(errno)));
+  const fs::path tmp(buf.data());
+  try {
+    for (const auto& [name, text] : files) {
+      const fs::path t = write_temp(tmp, name, text);
+      fs::rename(t, tmp / name);
+    }
+    for (const auto& [name, text] : files) {
+      fs::rename(tmp / name, dir / name, ec);
+      if (ec) throw std::runtime_error(fmt::format("--out: cannot rename into '{}': {}", (dir / name).string(), ec.message()));
+    }
+  } catch (...) {
+    std::error_code ec2;
+    fs::remove_all(tmp, ec2);
+    throw;
+  }
+  fs::remove_all(tmp, ec);
+}
+
+void emit(const api::Document& doc, const OutputOptions& o) {
+  write_output(api::render(doc, api::parse_format(o.format)), o.out);
+}
+
+CLI::Validator real(std::string range, std::function<bool(double)> ok) {
+  return CLI::Validator(
+      [range, ok](std::string& s) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end == s.c_str() || *end != '\0') return fmt::format("'{}' is not a number; valid: {}", s, range);
+        if (!std::isfinite(v) || !ok(v))
+          return range.front() == '(' ? fmt::format("{} must be finite {}", s, range)
+                                      : fmt::format("{} must be finite and {}", s, range);
+        return std::string();
+      },
+      range);
+}
+
+CLI::Validator positive() {
+  return real("> 0", [](double v) { return v > 0.0; });
+}
+
+CLI::Validator finite_angle() {
+  return real("(an angle in degrees)", [](double) { return true; });
+}
+
+CLI::Validator kdx_range() {
+  return real("in (0, pi]", [](double v) { return v > 0.0 && v <= 3.14159265358979323846; });
+}
+
+CLI::Validator integer_range(long long lo, long long hi) {
+  const std::string range = fmt::format("an integer in {}..{}", lo, hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& s) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long long v = std::strtoll(s.c_str(), &end, 10);
+        if (s.empty() || end == s.c_str() || *end != '\0' || errno == ERANGE)
+          return fmt::format("'{}' is not an integer; valid: {}", s, range);
+        if (v < lo || v > hi) return fmt::format("{} is outside {}..{}", s, lo, hi);
+        return std::string();
+      },
+      range);
+}
+
+void OperatorOptions::add(CLI::App& sub, bool with_stencil, bool with_theta) {
+  auto* kernel = sub.add_option("--kernel", req_.kernel,
+                                "kernel: cubic, quintic, wendland_c2, wendland_c4, wendland_c6, gaussian, cubic_eq4 "
+                                "(the paper's literal Eq. 4), or a kernel file *.json; default cubic");
+  q_opt_ = sub.add_option("--q", q_, "q = h/dx, finite > 0; required for built-in kernels, default for a kernel "
+                                     "file: its design q")
+               ->check(positive());
+  dim_opt_ = sub.add_option("--dim", dim_, "dimension 1..3; default 2, or the dimension of --lattice")
+                 ->check(integer_range(1, 3));
+  lattice_opt_ = sub.add_option("--lattice", lattice_,
+                                "lattice: line (1D), square or hex (2D), cubic (3D); default line|square|cubic by --dim");
+  if (with_stencil) {
+    auto* st = sub.add_option("--stencil", req_.stencil,
+                              "finite-difference stencil instead of a kernel: cd2, cd4, cd6, cd8, cd10, drp_tw1993, "
+                              "drp_tam7, drp_tam9, bb_fdo9p, bb_fdo11p, bb_fdo13p (line, square, cubic lattices)");
+    st->excludes(kernel);
+    st->excludes(q_opt_);
+  }
+  if (with_theta) {
+    theta_opt_ = sub.add_option("--theta", req_.theta_deg,
+                                "wave direction: azimuth in degrees from the x axis, finite; 0 on the line")
+                     ->check(finite_angle())
+                     ->capture_default_str();
+    sub.add_option("--elevation", req_.elevation_deg, "wave direction: elevation in degrees above the xy-plane (3D only)")
+        ->check(finite_angle())
+        ->capture_default_str();
+  }
+  sub.add_option("--form", req_.form,
+                 "directional: kbar = e.Ghat(k) (Eq. 20 itself); acoustic: kbar = |Ghat(k)| (the dispersion of "
+                 "the linearised Euler system, Eqs. 11-13)")
+      ->check(CLI::IsMember({"directional", "acoustic"}))
+      ->capture_default_str();
+  sub.add_option("--correction", req_.correction,
+                 "none, or first-moment: the gradient times M^-1, M = sum_j V_j (x_j - x_i) (x) grad W (Bonet & Lok)")
+      ->check(CLI::IsMember({"none", "first-moment"}))
+      ->capture_default_str();
+}
+
+api::OperatorRequest OperatorOptions::request() const {
+  api::OperatorRequest r = req_;
+  if (q_opt_ && q_opt_->count() > 0) r.q = q_;
+  if (dim_opt_ && dim_opt_->count() > 0) r.dim = dim_;
+  if (lattice_opt_ && lattice_opt_->count() > 0) r.lattice = lattice_;
+  return r;
+}
+
+std::string conventions_help() {
+  return "Conventions: dx = 1 (lattice units), q = h/dx, kernels normalised over their actual support, "
+         "modified wavenumber of Eq. 20.";
+}
+
+} // namespace sphdrp::cli

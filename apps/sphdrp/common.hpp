@@ -1,0 +1,84 @@
+#pragma once
+// Shared pieces of the `sphdrp` subcommands: output options (--format, --out) with atomic
+// writes, validators for numeric options, and the operator selection options shared by
+// curve, kstar and the subcommands other engineers add.
+//
+// Error contract (DESIGN.md, "Command line"): a subcommand callback throws
+// std::invalid_argument or std::runtime_error with one line that starts with the option name
+// and states the valid range; main() prints "sphdrp <subcommand>: <message>" on stderr and
+// exits 2. Results are computed before anything is written, and --out files are written to a
+// temporary file in the same directory and renamed, so a failure never leaves a partial file.
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "sphdrp/api/analysis.hpp"
+#include "sphdrp/api/document.hpp"
+
+namespace sphdrp::cli {
+
+/// The command line as typed (shell-quoted where needed), for the metadata block.
+[[nodiscard]] const std::string& command_line();
+void set_command_line(int argc, char** argv);
+
+struct OutputOptions {
+  std::string format = "csv";
+  std::string out; ///< empty: stdout
+};
+
+/// Adds --format csv|json|text (default csv) and --out FILE.
+void add_output_options(CLI::App& sub, OutputOptions& options);
+
+/// Renders `doc` in the chosen format and writes it (atomically to --out, or to stdout).
+void emit(const api::Document& doc, const OutputOptions& options);
+
+/// Writes `text` to `path` atomically (temporary file in the same directory, then rename), or
+/// to stdout when path is empty. Throws std::runtime_error naming --out.
+void write_output(const std::string& text, const std::string& path);
+
+/// Writes several files into directory `dir` (created if needed): all are first written into
+/// a temporary directory inside `dir`, then renamed in. Throws std::runtime_error naming --out.
+void write_files_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
+
+// ---- validators: each message starts with the option name and states the valid range ------
+
+/// A double that must be finite and satisfy `ok`; `range` describes the valid range ("> 0").
+[[nodiscard]] CLI::Validator real(std::string range, std::function<bool(double)> ok);
+/// Finite and > 0.
+[[nodiscard]] CLI::Validator positive();
+/// Finite (an angle in degrees).
+[[nodiscard]] CLI::Validator finite_angle();
+/// In (0, pi].
+[[nodiscard]] CLI::Validator kdx_range();
+/// An integer in [lo, hi].
+[[nodiscard]] CLI::Validator integer_range(long long lo, long long hi);
+
+/// Operator selection (--kernel | --stencil, --q, --dim, --lattice, --theta, --elevation,
+/// --form, --correction), bound to an api::OperatorRequest when the subcommand runs.
+class OperatorOptions {
+public:
+  /// with_stencil: whether --stencil is offered; with_theta: whether --theta/--elevation are.
+  void add(CLI::App& sub, bool with_stencil = true, bool with_theta = true);
+  /// The request, with the optional values set only where given.
+  [[nodiscard]] api::OperatorRequest request() const;
+  [[nodiscard]] CLI::Option* theta_option() const { return theta_opt_; }
+
+private:
+  api::OperatorRequest req_;
+  double q_ = 0.0;
+  int dim_ = 2;
+  std::string lattice_;
+  CLI::Option* q_opt_ = nullptr;
+  CLI::Option* dim_opt_ = nullptr;
+  CLI::Option* lattice_opt_ = nullptr;
+  CLI::Option* theta_opt_ = nullptr;
+};
+
+/// The help text's shared description of the conventions.
+[[nodiscard]] std::string conventions_help();
+
+} // namespace sphdrp::cli

@@ -1,0 +1,96 @@
+// sphdrp — dispersion analysis of SPH kernels for acoustics (DESIGN.md, "Command line").
+//
+// Each subcommand lives in cmd_<name>.cpp and registers itself with register_<name>(app);
+// its callback parses nothing itself, calls sphdrp::api and writes a Document.
+// Exit status: 0 on success; 2 on bad input (std::invalid_argument, std::runtime_error, a
+// CLI11 parse error) with one line "sphdrp <subcommand>: <message>" on stderr; 1 otherwise.
+
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "common.hpp"
+#include "sphdrp/api/document.hpp"
+
+void register_kernels(CLI::App& app);
+void register_curve(CLI::App& app);
+void register_kstar(CLI::App& app);
+void register_sweep(CLI::App& app);
+
+namespace {
+
+/// "sphdrp kernels eval": the chain of subcommand names found on the command line.
+std::string subcommand_path(CLI::App& app, int argc, char** argv) {
+  std::string path = "sphdrp";
+  CLI::App* level = &app;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.empty() || a[0] == '-') continue;
+    CLI::App* sub = nullptr;
+    try {
+      sub = level->get_subcommand(a);
+    } catch (const CLI::OptionNotFound&) {
+      sub = nullptr;
+    }
+    if (sub != nullptr) {
+      path += " " + a;
+      level = sub;
+    }
+  }
+  return path;
+}
+
+std::string one_line(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+int fail(const std::string& where, const std::string& what, int status) {
+  std::fputs(fmt::format("{}: {}\n", where, one_line(what)).c_str(), stderr);
+  return status;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sphdrp " + sphdrp::api::version() +
+                   ": dispersion analysis of SPH kernels for acoustic wave propagation.\n" +
+                   sphdrp::cli::conventions_help(),
+               "sphdrp"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", sphdrp::api::version());
+
+  register_kernels(app);
+  register_curve(app);
+  register_kstar(app);
+  register_sweep(app);
+
+  sphdrp::cli::set_command_line(argc, argv);
+  const std::string where = subcommand_path(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(where, e.what(), 2);
+  } catch (const std::invalid_argument& e) {
+    return fail(where, e.what(), 2);
+  } catch (const std::runtime_error& e) {
+    return fail(where, e.what(), 2);
+  } catch (const std::exception& e) {
+    return fail(where, fmt::format("internal error: {}", e.what()), 1);
+  } catch (...) {
+    return fail(where, "internal error", 1);
+  }
+  return 0;
+}

@@ -1,0 +1,15 @@
+# sphdrp::api — requests, results and their CSV/JSON/text documents, shared by the `sphdrp`
+# command line and the Python bindings so that both run one implementation.
+add_library(sphdrp_api
+  analysis.cpp
+  document.cpp
+)
+add_library(sphdrp::api ALIAS sphdrp_api)
+target_compile_features(sphdrp_api PUBLIC cxx_std_20)
+target_compile_definitions(sphdrp_api PRIVATE SPHDRP_VERSION="${PROJECT_VERSION}")
+# sphdrp::core is PUBLIC (requests and results hold its types); nlohmann_json is PUBLIC
+# (Document is an nlohmann::ordered_json value, header-only); fmt is PRIVATE (formatting
+# happens inside the .cpp files).
+target_link_libraries(sphdrp_api
+  PUBLIC sphdrp::core nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt sphdrp_warnings)

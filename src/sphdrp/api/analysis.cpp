@@ -1,0 +1,372 @@
+#include "sphdrp/api/analysis.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "sphdrp/dispersion/stencil.hpp"
+#include "sphdrp/kernels/kernel.hpp"
+
+namespace sphdrp::api {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+std::string dims_of_lattice_kind(int dim) {
+  switch (dim) {
+    case 1: return "line";
+    case 2: return "square, hex";
+    default: return "cubic";
+  }
+}
+
+void check_angle(const char* name, double deg) {
+  if (!std::isfinite(deg)) throw std::invalid_argument(fmt::format("{}: {} must be a finite angle in degrees", name, deg));
+}
+
+std::string form_text(SymbolForm f) {
+  return f == SymbolForm::directional ? "directional (Eq. 20: kbar = e.Ghat(k))"
+                                      : "acoustic (kbar = |Ghat(k)|, omega = c0 |Ghat| of Eqs. 11-13)";
+}
+
+std::string criterion_text(Criterion c, double tol) {
+  switch (c) {
+    case Criterion::abs: return fmt::format("abs: |kbar dx - k dx| <= {}", tol);
+    case Criterion::phase: return fmt::format("phase: |kbar/k - 1| <= {}", tol);
+    case Criterion::group: return fmt::format("group: |d kbar/dk - 1| <= {}", tol);
+  }
+  return "";
+}
+
+} // namespace
+
+Lattice resolve_lattice(std::optional<int> dim, const std::optional<std::string>& lattice) {
+  if (dim && (*dim < 1 || *dim > 3)) throw std::invalid_argument(fmt::format("--dim: {} is outside 1..3", *dim));
+  if (lattice) {
+    Lattice l(parse_lattice(*lattice));
+    if (dim && l.dim() != *dim)
+      throw std::invalid_argument(fmt::format("--lattice: '{}' is a {}D lattice but --dim is {}; valid for --dim {}: {}",
+                                              *lattice, l.dim(), *dim, *dim, dims_of_lattice_kind(*dim)));
+    return l;
+  }
+  return Lattice(default_lattice(dim.value_or(2)));
+}
+
+Json ResolvedOperator::fields() const {
+  Json f = Json::object();
+  f[source_kind] = name;
+  if (q) f["q"] = *q;
+  f["dim"] = lattice.dim();
+  f["lattice"] = lattice.name();
+  f["theta_deg"] = theta_deg;
+  if (lattice.dim() == 3) f["elevation_deg"] = elevation_deg;
+  f["form"] = sphdrp::to_string(form);
+  f["correction"] = sphdrp::to_string(correction);
+  f["neighbours"] = neighbours;
+  return f;
+}
+
+ResolvedOperator resolve(const OperatorRequest& req) {
+  if (!req.stencil.empty() && !req.kernel.empty())
+    throw std::invalid_argument("--stencil: excludes --kernel; select either a kernel or a finite-difference stencil");
+  check_angle("--theta", req.theta_deg);
+  check_angle("--elevation", req.elevation_deg);
+  ResolvedOperator r;
+  r.form = parse_form(req.form);
+  r.correction = parse_correction(req.correction);
+  std::optional<Kernel> kernel;
+  if (req.stencil.empty()) {
+    kernel = resolve_kernel(req.kernel.empty() ? std::string("cubic") : req.kernel);
+    if (!req.lattice && !req.dim && kernel->design_lattice())
+      r.lattice = resolve_lattice(std::nullopt, kernel->design_lattice());
+    else
+      r.lattice = resolve_lattice(req.dim, req.lattice);
+  } else {
+    r.lattice = resolve_lattice(req.dim, req.lattice);
+  }
+  const int dim = r.lattice.dim();
+  if (dim == 1 && req.theta_deg != 0.0)
+    throw std::invalid_argument(fmt::format("--theta: {} must be 0 on the 1D line", req.theta_deg));
+  if (dim != 3 && req.elevation_deg != 0.0)
+    throw std::invalid_argument(fmt::format("--elevation: {} must be 0 below 3D", req.elevation_deg));
+  r.theta_deg = req.theta_deg;
+  r.elevation_deg = req.elevation_deg;
+  r.direction = direction_vector(req.theta_deg, req.elevation_deg);
+
+  if (!req.stencil.empty()) {
+    if (req.q) throw std::invalid_argument("--q: applies to kernels only, not to --stencil");
+    const FdStencil s = stencil(req.stencil);
+    r.source_kind = "stencil";
+    r.name = s.name;
+    r.op = stencil_gradient(s, r.lattice);
+  } else {
+    double q = 0.0;
+    if (req.q) q = *req.q;
+    else if (kernel->design_q()) q = *kernel->design_q();
+    else
+      throw std::invalid_argument(fmt::format(
+          "--q: required for the built-in kernel '{}'; valid: finite q = h/dx > 0", kernel->name()));
+    if (!std::isfinite(q) || !(q > 0.0))
+      throw std::invalid_argument(fmt::format("--q: {} must be finite and > 0", q));
+    r.source_kind = "kernel";
+    r.name = kernel->name();
+    r.q = q;
+    r.op = sph_gradient(*kernel, q, r.lattice);
+  }
+  r.neighbours = static_cast<int>(r.op.offsets.size());
+  r.op = with_correction(std::move(r.op), r.correction);
+  return r;
+}
+
+// ---- kernels --------------------------------------------------------------------------------
+
+std::vector<KernelInfo> list_kernels() {
+  std::vector<KernelInfo> out;
+  for (const std::string& name : builtin_kernel_names()) {
+    const Kernel k = builtin_kernel(name);
+    KernelInfo info;
+    info.name = name;
+    info.support_factor = k.support_factor();
+    info.source = k.source();
+    for (int d = 1; d <= 3; ++d) {
+      if (k.supports_dim(d)) {
+        info.dims.push_back(d);
+        info.sigma_text.push_back(k.sigma_text(d));
+        info.sigma.push_back(k.sigma(d));
+      } else {
+        info.sigma_text.emplace_back();
+        info.sigma.push_back(std::numeric_limits<double>::quiet_NaN());
+      }
+    }
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
+Document kernels_document(const std::vector<KernelInfo>& kernels, const std::string& command_line) {
+  Document doc;
+  doc.metadata = metadata_json(command_line);
+  doc.table_name = "kernels";
+  doc.table.columns = {"name",     "support_factor", "dims",     "sigma_1d", "sigma_2d", "sigma_3d",
+                       "sigma_1d_value", "sigma_2d_value", "sigma_3d_value", "source"};
+  for (const KernelInfo& k : kernels) {
+    std::string dims;
+    for (int d : k.dims) dims += (dims.empty() ? "" : " ") + std::to_string(d);
+    std::vector<Json> row{k.name, k.support_factor, dims};
+    for (int d = 0; d < 3; ++d) row.push_back(k.sigma_text[static_cast<std::size_t>(d)].empty() ? Json(nullptr) : Json(k.sigma_text[static_cast<std::size_t>(d)]));
+    for (int d = 0; d < 3; ++d) row.push_back(number_or_null(k.sigma[static_cast<std::size_t>(d)]));
+    row.push_back(k.source);
+    doc.table.rows.push_back(std::move(row));
+  }
+  return doc;
+}
+
+std::vector<KernelSample> kernel_eval(const KernelEvalRequest& req) {
+  if (req.dim < 1 || req.dim > 3) throw std::invalid_argument(fmt::format("--dim: {} is outside 1..3", req.dim));
+  if (req.at.empty()) throw std::invalid_argument("--at: give at least one q value (comma-separated, finite, >= 0)");
+  const Kernel k = resolve_kernel(req.kernel);
+  if (!k.supports_dim(req.dim))
+    throw std::invalid_argument(fmt::format("--kernel: '{}' is not defined in {}D", k.name(), req.dim));
+  std::vector<KernelSample> out;
+  for (double q : req.at) {
+    if (!std::isfinite(q) || q < 0.0) throw std::invalid_argument(fmt::format("--at: {} must be finite and >= 0", q));
+    out.push_back({q, k.value(q, 1.0, req.dim), k.derivative(q, 1.0, req.dim)});
+  }
+  return out;
+}
+
+Document kernel_eval_document(const KernelEvalRequest& req, const std::vector<KernelSample>& samples,
+                              const std::string& command_line) {
+  Document doc;
+  doc.metadata = metadata_json(command_line, Json{{"h", "1 (w = sigma_d w(q), dwdq = dW/dr at h = 1)"}});
+  doc.fields["kernel"] = resolve_kernel(req.kernel).name();
+  doc.fields["dim"] = req.dim;
+  doc.table_name = "samples";
+  doc.table.columns = {"q", "w", "dwdq"};
+  for (const KernelSample& s : samples) doc.table.rows.push_back({s.q, s.w, s.dwdq});
+  return doc;
+}
+
+// ---- curve ----------------------------------------------------------------------------------
+
+std::vector<double> curve_grid(const CurveRequest& req) {
+  if (!req.kdx.empty()) {
+    for (double x : req.kdx)
+      if (!std::isfinite(x) || !(x > 0.0) || !(x <= pi))
+        throw std::invalid_argument(fmt::format("--kdx: {} must be in (0, pi]", x));
+    return req.kdx;
+  }
+  if (req.n < 1 || req.n > 10000000) throw std::invalid_argument(fmt::format("--n: {} must be in 1..10000000", req.n));
+  if (!std::isfinite(req.kdx_max) || !(req.kdx_max > 0.0) || !(req.kdx_max <= pi))
+    throw std::invalid_argument(fmt::format("--kdx-max: {} must be in (0, pi]", req.kdx_max));
+  std::vector<double> x(static_cast<std::size_t>(req.n));
+  for (int i = 1; i <= req.n; ++i) x[static_cast<std::size_t>(i - 1)] = i * req.kdx_max / req.n;
+  return x;
+}
+
+CurveResult curve(const CurveRequest& req) {
+  const std::vector<double> x = curve_grid(req);
+  CurveResult r{resolve(req.op), 1.0, {}};
+  const ModifiedWavenumber mw(r.op.op, r.op.direction, r.op.form);
+  r.small_k_slope = mw.small_k_slope();
+  std::vector<double> kbar(x.size()), dkbar(x.size());
+  mw.evaluate(x, kbar, dkbar);
+  r.points.reserve(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    r.points.push_back({x[i], kbar[i], kbar[i] - x[i], mw.phase_ratio(x[i]), dkbar[i]});
+  return r;
+}
+
+Document curve_document(const CurveResult& r, const std::string& command_line) {
+  Document doc;
+  doc.metadata = metadata_json(command_line, Json{{"form", form_text(r.op.form)},
+                                                  {"correction", sphdrp::to_string(r.op.correction)},
+                                                  {"velocities", "phase_velocity = kbar/k, group_velocity = d kbar/dk, ratios to c0"}});
+  doc.fields = r.op.fields();
+  doc.fields["small_k_slope"] = r.small_k_slope;
+  doc.table_name = "points";
+  doc.table.columns = {"kdx", "kbar_dx", "abs_error", "phase_velocity", "group_velocity"};
+  doc.table.rows.reserve(r.points.size());
+  for (const CurvePoint& p : r.points)
+    doc.table.rows.push_back({p.kdx, p.kbar_dx, p.abs_error, p.phase_velocity, p.group_velocity});
+  return doc;
+}
+
+// ---- kstar ----------------------------------------------------------------------------------
+
+std::string to_string(DeviationStatus s) {
+  switch (s) {
+    case DeviationStatus::found: return "found";
+    case DeviationStatus::fails_at_origin: return "fails_at_origin";
+    case DeviationStatus::holds_to_limit: return "holds_to_limit";
+  }
+  return "?";
+}
+
+KstarResult kstar(const KstarRequest& req) {
+  KstarResult r;
+  r.criterion = parse_criterion(req.criterion);
+  r.tol = req.tol;
+  r.all_directions = req.all_directions;
+  DeviationSettings s;
+  s.criterion = r.criterion;
+  s.tol = req.tol;
+  s.kdx_max = req.kdx_max;
+  validate(s);
+  r.op = resolve(req.op);
+  if (req.all_directions) {
+    const DirectionalMinimum m = deviating_point_all_directions(r.op.op, r.op.lattice, r.op.form, s);
+    r.point = m.point;
+    r.theta_deg = m.theta_deg;
+    r.elevation_deg = m.elevation_deg;
+  } else {
+    r.point = deviating_point(r.op.op, r.op.direction, r.op.form, s);
+    r.theta_deg = r.op.theta_deg;
+    r.elevation_deg = r.op.elevation_deg;
+  }
+  return r;
+}
+
+Document kstar_document(const KstarResult& r, const std::string& command_line) {
+  Document doc;
+  doc.metadata = metadata_json(command_line, Json{{"form", form_text(r.op.form)},
+                                                  {"correction", sphdrp::to_string(r.op.correction)},
+                                                  {"criterion", criterion_text(r.criterion, r.tol)}});
+  Json f = r.op.fields();
+  f["theta_deg"] = r.theta_deg;
+  if (r.op.lattice.dim() == 3) f["elevation_deg"] = r.elevation_deg;
+  f["all_directions"] = r.all_directions;
+  f["criterion"] = sphdrp::to_string(r.criterion);
+  f["tol"] = r.tol;
+  f["kstar_dx"] = r.point.kstar_dx;
+  f["ppw"] = r.point.kstar_dx > 0.0 ? number_or_null(r.point.ppw) : Json(nullptr);
+  f["status"] = to_string(r.point.status);
+  f["error_at_origin"] = r.point.error_at_origin;
+  f["note"] = r.point.note;
+  doc.fields = std::move(f);
+  return doc;
+}
+
+// ---- sweep ----------------------------------------------------------------------------------
+
+SweepOutput run_sweep(const SweepRequest& req) {
+  check_angle("--theta", req.theta_deg);
+  check_angle("--elevation", req.elevation_deg);
+  if (!std::isfinite(req.min_prominence) || req.min_prominence < 0.0)
+    throw std::invalid_argument(fmt::format("--min-prominence: {} must be finite and >= 0", req.min_prominence));
+  SweepOutput out{req.kernel, resolve_lattice(req.dim, req.lattice), req, {}, {}, 0.0};
+  const Kernel k = resolve_kernel(req.kernel);
+  out.kernel = k.name();
+  if (out.lattice.dim() == 1 && req.theta_deg != 0.0)
+    throw std::invalid_argument(fmt::format("--theta: {} must be 0 on the 1D line", req.theta_deg));
+  if (out.lattice.dim() != 3 && req.elevation_deg != 0.0)
+    throw std::invalid_argument(fmt::format("--elevation: {} must be 0 below 3D", req.elevation_deg));
+  SweepSettings st;
+  st.q_min = req.q_min;
+  st.q_max = req.q_max;
+  st.q_step = req.q_step;
+  st.direction = direction_vector(req.theta_deg, req.elevation_deg);
+  st.all_directions = req.all_directions;
+  st.form = parse_form(req.form);
+  st.correction = parse_correction(req.correction);
+  st.deviation.criterion = parse_criterion(req.criterion);
+  st.deviation.tol = req.tol;
+  st.threads = req.threads;
+  st.min_prominence = req.min_prominence;
+  validate(st.deviation);
+  const std::vector<double> grid = sweep_grid(req.q_min, req.q_max, req.q_step);
+  out.q_floor = 1.0 / k.support_factor();
+  for (double q : grid)
+    if (q <= out.q_floor * (1.0 + 1e-15)) out.skipped_q.push_back(q);
+  out.result = sweep(k, out.lattice, st);
+  return out;
+}
+
+Document sweep_document(const SweepOutput& s, const std::string& command_line) {
+  const SweepRequest& r = s.request;
+  Document doc;
+  doc.metadata = metadata_json(
+      command_line, Json{{"form", form_text(parse_form(r.form))},
+                         {"correction", r.correction},
+                         {"criterion", criterion_text(parse_criterion(r.criterion), r.tol)},
+                         {"neighbours", "particles inside the support radius kappa h, the particle itself excluded"}});
+  Json& f = doc.fields;
+  f["kernel"] = s.kernel;
+  f["dim"] = s.lattice.dim();
+  f["lattice"] = s.lattice.name();
+  if (r.all_directions) f["all_directions"] = true;
+  else f["theta_deg"] = r.theta_deg;
+  if (s.lattice.dim() == 3 && !r.all_directions) f["elevation_deg"] = r.elevation_deg;
+  f["form"] = r.form;
+  f["correction"] = r.correction;
+  f["criterion"] = r.criterion;
+  f["tol"] = r.tol;
+  f["q_min"] = r.q_min;
+  f["q_max"] = r.q_max;
+  f["q_step"] = r.q_step;
+  f["points"] = s.result.points.size();
+  f["skipped"] = s.skipped_q.size();
+  if (!s.skipped_q.empty())
+    f["skipped_note"] = fmt::format("{} q values <= {:g} (1/kappa) skipped: no neighbour inside the support",
+                                    s.skipped_q.size(), s.q_floor);
+  doc.table_name = "points";
+  doc.table.columns = {"q", "kstar_dx", "ppw", "neighbours"};
+  if (r.all_directions) doc.table.columns.emplace_back("theta_deg");
+  for (const SweepPoint& p : s.result.points) {
+    std::vector<Json> row{p.q, p.point.kstar_dx, p.point.kstar_dx > 0.0 ? number_or_null(p.point.ppw) : Json(nullptr),
+                          p.neighbours};
+    if (r.all_directions) row.emplace_back(p.theta_deg);
+    doc.table.rows.push_back(std::move(row));
+  }
+  Json peaks = Json::array();
+  for (const SweepPeak& p : s.result.peaks)
+    peaks.push_back(Json{{"q", p.q}, {"kstar_dx", p.kstar_dx}, {"ppw", number_or_null(p.ppw)}, {"prominence", p.prominence}});
+  doc.extra["peaks"] = std::move(peaks);
+  doc.extra["min_prominence"] = r.min_prominence;
+  return doc;
+}
+
+} // namespace sphdrp::api

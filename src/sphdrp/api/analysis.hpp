@@ -1,0 +1,162 @@
+#pragma once
+// Requests (the options of `sphdrp kernels|curve|kstar|sweep`) and the functions that turn
+// them into results and results into Documents. Thin over sphdrp::core: every number comes
+// from the library (sph_gradient, ModifiedWavenumber, deviating_point, sweep); this layer only
+// resolves names, applies the CLI's defaults and checks, and lays the results out.
+//
+// Every check throws std::invalid_argument with one line that starts with the option name and
+// states the valid range (the CLI maps it to exit status 2).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sphdrp/api/document.hpp"
+#include "sphdrp/dispersion/deviating_point.hpp"
+#include "sphdrp/dispersion/sweep.hpp"
+
+namespace sphdrp::api {
+
+/// Selects an operator: a kernel (built-in name or kernel file) at q = h/dx, or an FD stencil.
+struct OperatorRequest {
+  std::string kernel;  ///< built-in name or *.json file; "cubic" when neither is given
+  std::string stencil; ///< FD stencil name; excludes `kernel`
+  std::optional<double> q;      ///< required for built-in kernels; a file kernel's design_q() otherwise
+  std::optional<int> dim;       ///< 1..3; default 2, or the lattice's dimension
+  std::optional<std::string> lattice; ///< line|square|hex|cubic; default default_lattice(dim)
+  double theta_deg = 0.0;       ///< azimuth of the wave direction (degrees from x)
+  double elevation_deg = 0.0;   ///< elevation above the xy-plane (3D only)
+  std::string form = "directional";  ///< directional (Eq. 20) | acoustic (|Ghat|)
+  std::string correction = "none";   ///< none | first-moment
+};
+
+/// A resolved operator with the settings it came from.
+struct ResolvedOperator {
+  GradientOperator op;
+  Lattice lattice{LatticeKind::square};
+  SymbolForm form = SymbolForm::directional;
+  Correction correction = Correction::none;
+  std::string source_kind; ///< "kernel" or "stencil"
+  std::string name;        ///< kernel or stencil name
+  std::optional<double> q; ///< kernels only
+  double theta_deg = 0.0;
+  double elevation_deg = 0.0;
+  Vec3 direction{1.0, 0.0, 0.0};
+  int neighbours = 0; ///< particles (or stencil points) with a nonzero weight
+
+  /// The selection as JSON fields (kernel|stencil, q, dim, lattice, theta_deg, form, correction).
+  [[nodiscard]] Json fields() const;
+};
+
+/// Resolves names and defaults and builds the gradient operator.
+[[nodiscard]] ResolvedOperator resolve(const OperatorRequest& req);
+
+/// Resolves --dim/--lattice: the lattice named, else default_lattice(dim); they must agree.
+[[nodiscard]] Lattice resolve_lattice(std::optional<int> dim, const std::optional<std::string>& lattice);
+
+// ---- kernels --------------------------------------------------------------------------------
+
+struct KernelInfo {
+  std::string name;
+  double support_factor = 0.0;
+  std::string source;
+  std::vector<int> dims;                 ///< dimensions the kernel is defined in
+  std::vector<std::string> sigma_text;   ///< per dimension 1..3 ("" when not defined)
+  std::vector<double> sigma;             ///< per dimension 1..3 (NaN when not defined)
+};
+
+[[nodiscard]] std::vector<KernelInfo> list_kernels();
+[[nodiscard]] Document kernels_document(const std::vector<KernelInfo>& kernels, const std::string& command_line);
+
+struct KernelEvalRequest {
+  std::string kernel = "cubic";
+  int dim = 2;
+  std::vector<double> at; ///< q values >= 0
+};
+struct KernelSample {
+  double q = 0.0;
+  double w = 0.0;    ///< W(r = q, h = 1) = sigma_d w(q)
+  double dwdq = 0.0; ///< dW/dr (r = q, h = 1)
+};
+[[nodiscard]] std::vector<KernelSample> kernel_eval(const KernelEvalRequest& req);
+[[nodiscard]] Document kernel_eval_document(const KernelEvalRequest& req, const std::vector<KernelSample>& samples,
+                                            const std::string& command_line);
+
+// ---- curve ----------------------------------------------------------------------------------
+
+struct CurveRequest {
+  OperatorRequest op;
+  std::vector<double> kdx; ///< explicit values in (0, pi]; when empty the grid i kdx_max / n
+  int n = 200;             ///< 1..1e7
+  double kdx_max = 3.14159265358979323846; ///< (0, pi]
+};
+struct CurvePoint {
+  double kdx = 0.0;
+  double kbar_dx = 0.0;
+  double abs_error = 0.0;      ///< kbar dx - k dx
+  double phase_velocity = 0.0; ///< kbar/k (ratio to c0)
+  double group_velocity = 0.0; ///< d kbar/dk (ratio to c0)
+};
+struct CurveResult {
+  ResolvedOperator op;
+  double small_k_slope = 1.0;
+  std::vector<CurvePoint> points;
+};
+/// The k dx samples of a request: the explicit list, or i kdx_max / n for i = 1..n.
+[[nodiscard]] std::vector<double> curve_grid(const CurveRequest& req);
+[[nodiscard]] CurveResult curve(const CurveRequest& req);
+[[nodiscard]] Document curve_document(const CurveResult& r, const std::string& command_line);
+
+// ---- kstar ----------------------------------------------------------------------------------
+
+struct KstarRequest {
+  OperatorRequest op;
+  std::string criterion = "abs";
+  double tol = 0.005;
+  bool all_directions = false;
+  double kdx_max = 3.14159265358979323846;
+};
+struct KstarResult {
+  ResolvedOperator op;
+  Criterion criterion = Criterion::abs;
+  double tol = 0.005;
+  bool all_directions = false;
+  DeviatingPoint point;
+  double theta_deg = 0.0;     ///< the (minimising) direction
+  double elevation_deg = 0.0;
+};
+[[nodiscard]] KstarResult kstar(const KstarRequest& req);
+[[nodiscard]] std::string to_string(DeviationStatus s);
+[[nodiscard]] Document kstar_document(const KstarResult& r, const std::string& command_line);
+
+// ---- sweep ----------------------------------------------------------------------------------
+
+struct SweepRequest {
+  std::string kernel = "cubic";
+  std::optional<int> dim;
+  std::optional<std::string> lattice;
+  double theta_deg = 0.0;
+  double elevation_deg = 0.0;
+  bool all_directions = false;
+  std::string form = "directional";
+  std::string correction = "none";
+  std::string criterion = "abs";
+  double tol = 0.005;
+  double q_min = 0.5;
+  double q_max = 5.0;
+  double q_step = 0.01;
+  double min_prominence = 0.005;
+  unsigned threads = 0;
+};
+struct SweepOutput {
+  std::string kernel;
+  Lattice lattice{LatticeKind::square};
+  SweepRequest request;
+  SweepResult result;
+  std::vector<double> skipped_q; ///< grid values with no neighbour inside the support (q <= 1/kappa)
+  double q_floor = 0.0;          ///< 1/kappa
+};
+[[nodiscard]] SweepOutput run_sweep(const SweepRequest& req);
+[[nodiscard]] Document sweep_document(const SweepOutput& s, const std::string& command_line);
+
+} // namespace sphdrp::api
