@@ -1,2 +1,11 @@
-sphdrp_add_test(spectral_radius_test SOURCES spectral_radius_test.cpp)
-sphdrp_add_test(time_integrator_test SOURCES time_integrator_test.cpp)
+# Tests of sphdrp/dispersion, one executable per header (tests mirror src/).
+foreach(t stencil gradient_operator modified_wavenumber deviating_point sweep)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.cpp)
+    sphdrp_add_test(sphdrp_${t}_test SOURCES ${t}_test.cpp)
+    target_include_directories(sphdrp_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  endif()
+endforeach()
+# Engineer "stability": symbol maximum, integrators, fully discrete dispersion (issue 6).
+foreach(t spectral_radius time_integrator fully_discrete)
+  sphdrp_add_test(sphdrp_${t}_test SOURCES ${t}_test.cpp)
+endforeach()
