@@ -113,7 +113,7 @@ def kernels_eval(*, kernel: str = "cubic", dim: int = 2, at) -> dict:
 
 
 def curve(*, kernel: str | None = None, stencil: str | None = None, q: float | None = None,
-          dim: int | None = None, lattice: str | None = None, theta: float = 0.0,
+          dim: int | None = None, lattice: str | None = None, theta: float | None = None,
           elevation: float = 0.0, form: str = "directional", correction: str = "none",
           kdx=None, n: int | None = None, kdx_max: float | None = None) -> dict:
     """``sphdrp curve``: kbar dx against k dx (Eq. 20) as NumPy columns kdx, kbar_dx,
@@ -125,10 +125,10 @@ def curve(*, kernel: str | None = None, stencil: str | None = None, q: float | N
 
 
 def kstar(*, kernel: str | None = None, stencil: str | None = None, q: float | None = None,
-          dim: int | None = None, lattice: str | None = None, theta: float = 0.0,
+          dim: int | None = None, lattice: str | None = None, theta: float | None = None,
           elevation: float = 0.0, form: str = "directional", correction: str = "none",
           criterion: str = "abs", tol: float = 0.005, all_directions: bool = False,
-          kdx_max: float = _math.pi) -> dict:
+          kdx_max: float | None = None) -> dict:
     """``sphdrp kstar``: the deviating point; keys as the JSON output (kstar_dx, ppw,
     criterion, tol, kernel, q, dim, lattice, theta_deg, status, ...)."""
     return _need_core().kstar(
@@ -138,7 +138,7 @@ def kstar(*, kernel: str | None = None, stencil: str | None = None, q: float | N
 
 
 def sweep(*, kernel: str = "cubic", dim: int | None = None, lattice: str | None = None,
-          theta: float = 0.0, elevation: float = 0.0, all_directions: bool = False,
+          theta: float | None = None, elevation: float = 0.0, all_directions: bool = False,
           form: str = "directional", correction: str = "none", criterion: str = "abs",
           tol: float = 0.005, q_min: float = 0.5, q_max: float = 5.0, q_step: float = 0.01,
           min_prominence: float = 0.005, threads: int = 0) -> dict:

@@ -99,7 +99,7 @@ def make_fig2(data: Path, out: Path, *, criterion: str = "abs", tol: float = 0.0
     """Figure 2 from ``fig2_curve.csv`` (a file, or the directory holding it). A ``lattice``
     column (long format) or a sibling ``fig2_curve_line.csv`` adds the 1D line curve."""
     data = Path(data)
-    path = data / "fig2_curve.csv" if data.is_dir() else data
+    path = data if data.suffix == ".csv" else data / "fig2_curve.csv"
     table = io.read_csv(_require(path, "written by `sphdrp paper`")).require(
         ["kdx", "kbar_dx", "abs_error"])
     kernel = _meta_str(table, "kernel", "cubic")
@@ -125,7 +125,7 @@ def make_fig2(data: Path, out: Path, *, criterion: str = "abs", tol: float = 0.0
 def make_fig3(data: Path, out: Path, *, criterion: str = "abs", tol: float = 0.005) -> list[Path]:
     """Figure 3 from ``fig3_curves.csv`` (long format with a ``q`` column)."""
     data = Path(data)
-    path = data / "fig3_curves.csv" if data.is_dir() else data
+    path = data if data.suffix == ".csv" else data / "fig3_curves.csv"
     table = io.read_csv(_require(path, "written by `sphdrp paper`")).require(["q", "kdx", "kbar_dx"])
     kernel = _meta_str(table, "kernel", "cubic")
     groups = _split(table, "lattice")
@@ -260,7 +260,9 @@ def make_fig_duct_dispersion(roots: Sequence[Path], out: Path) -> list[Path]:
 
 # ---- beyond the paper (computed through the bindings) -----------------------------------------
 
-SPH_FOR_STENCILS = ("cubic", "quintic", "wendland_c2", "wendland_c4")
+#: SPH kernels of the stencil figure: "name@q" fixes q, a bare name takes the q of its highest
+#: k*dx in a sweep (its best smoothing length on that lattice).
+SPH_FOR_STENCILS = ("cubic@1.02", "quintic", "wendland_c2", "wendland_c4")
 FD_FOR_STENCILS = ("cd2", "cd4", "drp_tam7", "bb_fdo11p")
 
 
@@ -279,8 +281,9 @@ def make_fig_stencils(out: Path, *, lattice: str = "line", n: int = 1500,
     """SPH kernels at their best q beside FD stencils: phase/group velocity error against PPW."""
     sp = _core()
     curves, rows = {}, {"name": [], "q": [], "kstar_dx": [], "ppw": []}
-    for k in kernels:
-        q = best_q(sp, k, lattice, q_step=q_step)
+    for spec in kernels:
+        k, _, qtext = spec.partition("@")
+        q = float(qtext) if qtext else best_q(sp, k, lattice, q_step=q_step)
         c = sp.curve(kernel=k, q=q, lattice=lattice, n=n)
         ks = sp.kstar(kernel=k, q=q, lattice=lattice)
         label = f"{k}, q = {q:g}"
@@ -297,7 +300,8 @@ def make_fig_stencils(out: Path, *, lattice: str = "line", n: int = 1500,
     paths = style.save(fig, out)
     paths.append(write_table(Path(out).with_suffix(".csv"), rows,
                              [f"fig_stencils: abs criterion, tol 0.005, {lattice} lattice; SPH "
-                              f"kernels at the q of their highest k*dx (sweep 0.6..3 step {q_step:g})"]))
+                              "kernels given as name@q at that q, the others at the q of their "
+                              f"highest k*dx (sweep 0.6..3 step {q_step:g})"]))
     return paths
 
 

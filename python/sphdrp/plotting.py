@@ -275,6 +275,9 @@ def fig6(runs: Sequence[Mapping[str, Any]], *, kernel: str = "cubic", probe: int
     return fig
 
 
+_FD_COLORS = ["#000000", "#56B4E9", "#E69F00", "#882255", "#999933", "#44AA99"]
+
+
 def fig_stencils(curves: Mapping[str, Any], *, fd_names: Sequence[str] = (), lattice: str = "line",
                  tol: float = 0.005, ppw_range: tuple[float, float] = (2.0, 40.0)):
     """Beyond the paper: SPH kernels beside finite-difference stencils. Phase and group
@@ -287,7 +290,7 @@ def fig_stencils(curves: Mapping[str, Any], *, fd_names: Sequence[str] = (), lat
         ok = x > 0
         ppw = 2 * math.pi / x[ok]
         if name in fd:
-            c, ls = style.color(4 + ifd), "--"
+            c, ls = _FD_COLORS[ifd % len(_FD_COLORS)], "--"
             ifd += 1
         else:
             c, ls = style.color(isph), "-"
@@ -304,7 +307,9 @@ def fig_stencils(curves: Mapping[str, Any], *, fd_names: Sequence[str] = (), lat
         ax.set_ylim(1e-7, 2.0)
         ax.set_xlabel(r"points per wavelength, PPW $= 2\pi/(k\Delta x)$")
         ax.set_title(f"{what} velocity error", fontsize=9.5)
-        ax.invert_xaxis()
+        ticks = [t for t in (2, 3, 4, 5, 6, 8, 10, 15, 20, 30, 40) if ppw_range[0] <= t <= ppw_range[1]]
+        ax.set_xticks(ticks, [str(t) for t in ticks])
+        ax.minorticks_off()
     axs[0, 0].set_ylabel(r"$|c/c_0 - 1|$ (relative speed error)")
     axs[0, 0].legend(loc="lower left", fontsize=7.5, ncols=2)
     fig.suptitle(f"SPH kernels (solid) and finite-difference stencils (dashed), {lattice} "
@@ -313,27 +318,38 @@ def fig_stencils(curves: Mapping[str, Any], *, fd_names: Sequence[str] = (), lat
 
 
 def fig_polar(theta_deg: np.ndarray, series: Mapping[str, np.ndarray], *,
-              quantity: str = r"$k^*\Delta x$ (rad)", title: str = "",
+              quantity: str = r"$k^*\Delta x$", title: str = "",
               second: Mapping[str, np.ndarray] | None = None,
               second_quantity: str = r"$c/c_0$"):
     """Beyond the paper: 2D anisotropy as polar plots against the propagation direction
-    theta: the deviating point k* dx(theta) and, if given, a second quantity (for example
-    the phase-velocity ratio at a fixed points per wavelength)."""
-    from matplotlib import pyplot as plt  # noqa: F401 (style.new_figure imports it)
-    ncols = 2 if second else 1
+    theta. SPH anisotropy on a lattice is small (a few 0.01 %), so each panel shows the
+    relative deviation from the mean over directions, 100 (v(theta)/mean - 1) in percent, on
+    a radial axis whose origin is offset so that negative deviations stay visible; the
+    legend gives each mean."""
     style.apply()
     import matplotlib.pyplot as mplt
-    fig = mplt.figure(figsize=(5.2 * ncols, 5.0), layout="constrained")
+    panels = [(series, quantity)] + ([(second, second_quantity)] if second else [])
+    fig = mplt.figure(figsize=(5.4 * len(panels), 5.6), layout="constrained")
     th = np.radians(np.asarray(theta_deg, dtype=float))
-    for j, (data, qlab) in enumerate([(series, quantity)] + ([(second, second_quantity)]
-                                                              if second else [])):
-        ax = fig.add_subplot(1, ncols, j + 1, projection="polar")
+    for j, (data, qlab) in enumerate(panels):
+        ax = fig.add_subplot(1, len(panels), j + 1, projection="polar")
+        lo, hi = math.inf, -math.inf
         for i, (label, r) in enumerate(data.items()):
-            ax.plot(th, np.asarray(r, dtype=float), color=style.color(i), label=label)
-        ax.set_title(qlab + r" against direction $\theta$ (degrees)", fontsize=9.5, pad=14)
-        ax.set_rlabel_position(112.5)
-        if j == 0:
-            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.06), ncols=2, fontsize=7.5)
+            r = np.asarray(r, dtype=float)
+            mean = float(np.nanmean(r))
+            dev = 100.0 * (r / mean - 1.0)
+            lo, hi = min(lo, float(np.nanmin(dev))), max(hi, float(np.nanmax(dev)))
+            ax.plot(th, dev, color=style.color(i), label=f"{label} (mean {mean:.4g})")
+        span = max(hi - lo, 1e-6)
+        ax.set_rlim(lo - 0.05 * span, hi + 0.05 * span)
+        ax.set_rorigin(lo - 0.6 * span)
+        ax.set_rlabel_position(100)
+        from matplotlib.ticker import MaxNLocator
+        ax.yaxis.set_major_locator(MaxNLocator(4))
+        ax.set_title(qlab + ": deviation from its mean over directions (%)\n"
+                     r"against the direction $\theta$ (degrees from the x axis)",
+                     fontsize=9, pad=12)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.05), ncols=1, fontsize=7.5)
     if title:
         fig.suptitle(title, fontsize=10.5)
     return fig

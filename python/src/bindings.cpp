@@ -103,10 +103,67 @@ template <class F> auto nogil(F&& f) {
   return f();
 }
 
+// ---- The command line's own option checks -----------------------------------------------------
+// apps/sphdrp parses options with CLI11 and checks some of them there (validators, IsMember,
+// excludes) before sphdrp::api sees the request; those messages differ from the api's. These
+// functions give the same lines, in the order CLI11 reports them (validators in the order the
+// options are defined, then exclusions). tests/python/test_bindings.py compares every message
+// with the command line's, so a drift between the two is caught.
+namespace cli {
+
+std::string num(double v) { return fmt::format("{}", v); }
+
+/// sphdrp::cli::positive(), real(">= 0"), kdx_range(): "{opt}: {v} must be finite and <range>".
+void real(const char* opt, double v, const char* range, bool ok) {
+  if (!std::isfinite(v) || !ok) throw std::invalid_argument(fmt::format("{}: {} must be finite and {}", opt, num(v), range));
+}
+void positive(const char* opt, double v) { real(opt, v, "> 0", v > 0.0); }
+void non_negative(const char* opt, double v) { real(opt, v, ">= 0", v >= 0.0); }
+void kdx_range(const char* opt, double v) { real(opt, v, "in (0, pi]", v > 0.0 && v <= kPi); }
+/// sphdrp::cli::finite_angle().
+void angle(const char* opt, double v) {
+  if (!std::isfinite(v)) throw std::invalid_argument(fmt::format("{}: {} must be finite (an angle in degrees)", opt, num(v)));
+}
+/// sphdrp::cli::integer_range(lo, hi).
+void integer_range(const char* opt, long long v, long long lo, long long hi) {
+  if (v < lo || v > hi) throw std::invalid_argument(fmt::format("{}: {} is outside {}..{}", opt, v, lo, hi));
+}
+/// CLI::IsMember({...}).
+void member(const char* opt, const std::string& v, std::initializer_list<const char*> valid) {
+  std::string list;
+  for (const char* x : valid) {
+    if (v == x) return;
+    list += (list.empty() ? "" : ",") + std::string(x);
+  }
+  throw std::invalid_argument(fmt::format("{}: {} not in {{{}}}", opt, v, list));
+}
+/// CLI11's Option::excludes: the option defined first is named first.
+void excludes(bool first_given, const char* first, bool second_given, const char* second) {
+  if (first_given && second_given) throw std::invalid_argument(fmt::format("{} excludes {}", first, second));
+}
+
+/// OperatorOptions::add (common.cpp): --q, --dim, --theta, --elevation, --form, --correction.
+void operator_options(std::optional<double> q, std::optional<int> dim, std::optional<double> theta, double elevation,
+                      const std::string& form, const std::string& correction) {
+  if (q) positive("--q", *q);
+  if (dim) integer_range("--dim", *dim, 1, 3);
+  if (theta) angle("--theta", *theta);
+  angle("--elevation", elevation);
+  member("--form", form, {"directional", "acoustic"});
+  member("--correction", correction, {"none", "first-moment"});
+}
+void operator_exclusions(const std::optional<std::string>& kernel, std::optional<double> q,
+                         const std::optional<std::string>& stencil) {
+  excludes(kernel.has_value(), "--kernel", stencil.has_value(), "--stencil");
+  excludes(q.has_value(), "--q", stencil.has_value(), "--stencil");
+}
+
+} // namespace cli
+
 sphdrp::api::OperatorRequest operator_request(const std::optional<std::string>& kernel,
                                               const std::optional<std::string>& stencil, std::optional<double> q,
                                               std::optional<int> dim, const std::optional<std::string>& lattice,
-                                              double theta, double elevation, const std::string& form,
+                                              std::optional<double> theta, double elevation, const std::string& form,
                                               const std::string& correction) {
   sphdrp::api::OperatorRequest r;
   if (kernel) r.kernel = *kernel;
@@ -114,7 +171,7 @@ sphdrp::api::OperatorRequest operator_request(const std::optional<std::string>& 
   r.q = q;
   r.dim = dim;
   r.lattice = lattice;
-  r.theta_deg = theta;
+  r.theta_deg = theta.value_or(0.0);
   r.elevation_deg = elevation;
   r.form = form;
   r.correction = correction;
@@ -166,6 +223,8 @@ PYBIND11_MODULE(_core, m) {
         req.kernel = kernel;
         req.dim = dim;
         req.at = at;
+        cli::integer_range("--dim", dim, 1, 3);
+        for (double q : at) cli::non_negative("--at", q);
         auto samples = nogil([&] { return sphdrp::api::kernel_eval(req); });
         return to_python(sphdrp::api::kernel_eval_document(req, samples, command_line("kernels_eval(...)")));
       },
@@ -177,23 +236,30 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "curve",
       [](const std::optional<std::string>& kernel, const std::optional<std::string>& stencil, std::optional<double> q,
-         std::optional<int> dim, const std::optional<std::string>& lattice, double theta, double elevation,
-         const std::string& form, const std::string& correction, const std::optional<std::vector<double>>& kdx,
-         std::optional<int> n, std::optional<double> kdx_max) {
+         std::optional<int> dim, const std::optional<std::string>& lattice, std::optional<double> theta,
+         double elevation, const std::string& form, const std::string& correction,
+         const std::optional<std::vector<double>>& kdx, std::optional<long long> n, std::optional<double> kdx_max) {
+        cli::operator_options(q, dim, theta, elevation, form, correction);
+        if (kdx)
+          for (double x : *kdx) cli::kdx_range("--kdx", x);
+        if (n) cli::integer_range("--n", *n, 1, 10000000);
+        if (kdx_max) cli::kdx_range("--kdx-max", *kdx_max);
+        cli::operator_exclusions(kernel, q, stencil);
+        cli::excludes(kdx.has_value(), "--kdx", n.has_value(), "--n");
+        cli::excludes(kdx.has_value(), "--kdx", kdx_max.has_value(), "--kdx-max");
         sphdrp::api::CurveRequest req;
         req.op = operator_request(kernel, stencil, q, dim, lattice, theta, elevation, form, correction);
         if (kdx) {
-          if (n || kdx_max) throw std::invalid_argument("--kdx: give either --kdx or --n [--kdx-max], not both");
           req.kdx = *kdx;
-          if (req.kdx.empty()) throw std::invalid_argument("--kdx: the list is empty; give values in (0, pi]");
+          if (req.kdx.empty()) throw std::invalid_argument("--kdx: needs at least one value in (0, pi]");
         }
-        if (n) req.n = *n;
+        if (n) req.n = static_cast<int>(*n);
         if (kdx_max) req.kdx_max = *kdx_max;
         auto r = nogil([&] { return sphdrp::api::curve(req); });
         return to_python(sphdrp::api::curve_document(r, command_line("curve(...)")));
       },
       py::kw_only(), py::arg("kernel") = py::none(), py::arg("stencil") = py::none(), py::arg("q") = py::none(),
-      py::arg("dim") = py::none(), py::arg("lattice") = py::none(), py::arg("theta") = 0.0,
+      py::arg("dim") = py::none(), py::arg("lattice") = py::none(), py::arg("theta") = py::none(),
       py::arg("elevation") = 0.0, py::arg("form") = "directional", py::arg("correction") = "none",
       py::arg("kdx") = py::none(), py::arg("n") = py::none(), py::arg("kdx_max") = py::none(),
       "`sphdrp curve`: kbar dx against k dx (Eq. 20). Table columns kdx, kbar_dx, abs_error, "
@@ -203,37 +269,57 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "kstar",
       [](const std::optional<std::string>& kernel, const std::optional<std::string>& stencil, std::optional<double> q,
-         std::optional<int> dim, const std::optional<std::string>& lattice, double theta, double elevation,
-         const std::string& form, const std::string& correction, const std::string& criterion, double tol,
-         bool all_directions, double kdx_max) {
+         std::optional<int> dim, const std::optional<std::string>& lattice, std::optional<double> theta,
+         double elevation, const std::string& form, const std::string& correction, const std::string& criterion,
+         double tol, bool all_directions, std::optional<double> kdx_max) {
+        cli::operator_options(q, dim, theta, elevation, form, correction);
+        cli::member("--criterion", criterion, {"abs", "phase", "group"});
+        cli::positive("--tol", tol);
+        if (kdx_max) cli::kdx_range("--kdx-max", *kdx_max);
+        cli::operator_exclusions(kernel, q, stencil);
+        cli::excludes(theta.has_value(), "--theta", all_directions, "--all-directions");
         sphdrp::api::KstarRequest req;
         req.op = operator_request(kernel, stencil, q, dim, lattice, theta, elevation, form, correction);
         req.criterion = criterion;
         req.tol = tol;
         req.all_directions = all_directions;
-        req.kdx_max = kdx_max;
+        if (kdx_max) req.kdx_max = *kdx_max;
         auto r = nogil([&] { return sphdrp::api::kstar(req); });
         return to_python(sphdrp::api::kstar_document(r, command_line("kstar(...)")));
       },
       py::kw_only(), py::arg("kernel") = py::none(), py::arg("stencil") = py::none(), py::arg("q") = py::none(),
-      py::arg("dim") = py::none(), py::arg("lattice") = py::none(), py::arg("theta") = 0.0,
+      py::arg("dim") = py::none(), py::arg("lattice") = py::none(), py::arg("theta") = py::none(),
       py::arg("elevation") = 0.0, py::arg("form") = "directional", py::arg("correction") = "none",
       py::arg("criterion") = "abs", py::arg("tol") = 0.005, py::arg("all_directions") = false,
-      py::arg("kdx_max") = kPi,
+      py::arg("kdx_max") = py::none(),
       "`sphdrp kstar`: the deviating point k*dx, the smallest k dx where the criterion fails.");
 
   // ---- sweep --------------------------------------------------------------------------------
   m.def(
       "sweep",
-      [](const std::string& kernel, std::optional<int> dim, const std::optional<std::string>& lattice, double theta,
-         double elevation, bool all_directions, const std::string& form, const std::string& correction,
-         const std::string& criterion, double tol, double q_min, double q_max, double q_step, double min_prominence,
-         unsigned threads) {
+      [](const std::string& kernel, std::optional<int> dim, const std::optional<std::string>& lattice,
+         std::optional<double> theta, double elevation, bool all_directions, const std::string& form,
+         const std::string& correction, const std::string& criterion, double tol, double q_min, double q_max,
+         double q_step, double min_prominence, long long threads) {
+        // cmd_sweep.cpp's checks, in its option order.
+        if (dim) cli::integer_range("--dim", *dim, 1, 3);
+        if (theta) cli::angle("--theta", *theta);
+        cli::angle("--elevation", elevation);
+        cli::member("--form", form, {"directional", "acoustic"});
+        cli::member("--correction", correction, {"none", "first-moment"});
+        cli::member("--criterion", criterion, {"abs", "phase", "group"});
+        cli::positive("--tol", tol);
+        cli::positive("--q-min", q_min);
+        cli::positive("--q-max", q_max);
+        cli::positive("--q-step", q_step);
+        cli::non_negative("--min-prominence", min_prominence);
+        cli::integer_range("--threads", threads, 0, 1024);
+        cli::excludes(theta.has_value(), "--theta", all_directions, "--all-directions");
         sphdrp::api::SweepRequest req;
         req.kernel = kernel;
         req.dim = dim;
         req.lattice = lattice;
-        req.theta_deg = theta;
+        req.theta_deg = theta.value_or(0.0);
         req.elevation_deg = elevation;
         req.all_directions = all_directions;
         req.form = form;
@@ -244,15 +330,15 @@ PYBIND11_MODULE(_core, m) {
         req.q_max = q_max;
         req.q_step = q_step;
         req.min_prominence = min_prominence;
-        req.threads = threads;
+        req.threads = static_cast<unsigned>(threads);
         auto s = nogil([&] { return sphdrp::api::run_sweep(req); });
         return to_python(sphdrp::api::sweep_document(s, command_line("sweep(...)")));
       },
       py::kw_only(), py::arg("kernel") = "cubic", py::arg("dim") = py::none(), py::arg("lattice") = py::none(),
-      py::arg("theta") = 0.0, py::arg("elevation") = 0.0, py::arg("all_directions") = false,
+      py::arg("theta") = py::none(), py::arg("elevation") = 0.0, py::arg("all_directions") = false,
       py::arg("form") = "directional", py::arg("correction") = "none", py::arg("criterion") = "abs",
       py::arg("tol") = 0.005, py::arg("q_min") = 0.5, py::arg("q_max") = 5.0, py::arg("q_step") = 0.01,
-      py::arg("min_prominence") = 0.005, py::arg("threads") = 0u,
+      py::arg("min_prominence") = 0.005, py::arg("threads") = 0,
       "`sphdrp sweep`: k*dx against q = h/dx (Figure 4). Table columns q, kstar_dx, ppw, neighbours; "
       "`peaks` lists the local maxima.");
 

@@ -1,0 +1,139 @@
+#!/usr/bin/python3
+"""The main job's last step: every figure, PNG + SVG, from the data the C++ tools wrote.
+
+    ./build/apps/sphdrp/sphdrp paper --out out
+    /usr/bin/python3 python/scripts/make_figures.py --data out --out out/figures
+
+Paper figures (2, 3, 4) come from `sphdrp paper`'s files in --data; Figure 6 and the duct's
+measured phase speed from `sphdrp duct` directories found under --duct (default: --data);
+the designed kernels from --kernels (default data/kernels); the stencil and anisotropy
+figures are computed through the bindings. A figure whose data is absent is skipped with a
+message. Writes out/figures/index.md (each figure with the command that regenerates it) and,
+when out/report.md exists, a "Figures" section in it (replaced on every run).
+
+Exit status: 0 when every figure was written or skipped, 1 when one failed on its data.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+import traceback
+from pathlib import Path
+
+from _common import sphdrp  # noqa: F401  (finds the package)
+from sphdrp import figures
+
+REPO = Path(__file__).resolve().parents[2]
+BEGIN, END = "<!-- sphdrp figures: begin -->", "<!-- sphdrp figures: end -->"
+
+CAPTIONS = {
+    "fig2": "Figure 2: kbar dx against k dx, cubic spline, h = 1.02 dx, deviating point marked",
+    "fig3": "Figure 3: the same for several h",
+    "fig4": "Figure 4: k*dx against q, 1D line and 2D square lattice, peaks and the paper's ranges",
+    "fig6": "Figure 6: centre-probe pressure against the exact solution, with the predicted waveform",
+    "fig_duct_dispersion": "Duct: measured against theoretical phase speed",
+    "fig_stencils": "SPH kernels beside FD stencils: phase and group velocity error against PPW",
+    "fig_polar": "2D anisotropy: k*dx and phase speed against direction",
+    "fig_design": "Designed kernels: shapes and dispersion curves beside the cubic spline",
+}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--data", default="out", help="directory written by `sphdrp paper --out`")
+    p.add_argument("--out", default=None, help="figure directory (default DATA/figures)")
+    p.add_argument("--duct", nargs="*", default=None,
+                   help="duct output directories or their parents (default: DATA)")
+    p.add_argument("--kernels", default=str(REPO / "data" / "kernels"),
+                   help="directory of designed kernel files")
+    p.add_argument("--quick", action="store_true",
+                   help="coarser computed figures (tests): fewer samples, 10-degree polar step")
+    p.add_argument("--only", default=None, help="comma-separated subset of: " + ", ".join(CAPTIONS))
+    a = p.parse_args(argv)
+
+    data = Path(a.data)
+    out = Path(a.out) if a.out else data / "figures"
+    duct = [Path(d) for d in a.duct] if a.duct else [data]
+    n = 300 if a.quick else 1500
+    here = "python/scripts"
+    jobs = {
+        "fig2": (lambda o: figures.make_fig2(data, o), f"{here}/fig2.py --data {data} --out {{out}}"),
+        "fig3": (lambda o: figures.make_fig3(data, o), f"{here}/fig3.py --data {data} --out {{out}}"),
+        "fig4": (lambda o: figures.make_fig4(data, o), f"{here}/fig4.py --data {data} --out {{out}}"),
+        "fig6": (lambda o: figures.make_fig6(duct, o),
+                 f"{here}/fig6.py --data {' '.join(map(str, duct))} --out {{out}}"),
+        "fig_duct_dispersion": (lambda o: figures.make_fig_duct_dispersion(duct, o),
+                                f"{here}/fig_duct_dispersion.py --data {' '.join(map(str, duct))} --out {{out}}"),
+        "fig_stencils": (lambda o: figures.make_fig_stencils(o, n=n, q_step=0.05 if a.quick else 0.01),
+                         f"{here}/fig_stencils.py --n {n} --out {{out}}"),
+        "fig_polar": (lambda o: figures.make_fig_polar(o, step_deg=10.0 if a.quick else 2.0),
+                      f"{here}/fig_polar.py --step {10 if a.quick else 2} --out {{out}}"),
+        "fig_design": (lambda o: figures.make_fig_design(Path(a.kernels), o),
+                       f"{here}/fig_design.py --kernels {a.kernels} --out {{out}}"),
+    }
+    if a.only:
+        wanted = a.only.split(",")
+        unknown = [w for w in wanted if w not in jobs]
+        if unknown:
+            print(f"--only: unknown figure(s) {', '.join(unknown)}; valid: {', '.join(jobs)}",
+                  file=sys.stderr)
+            return 2
+        jobs = {k: v for k, v in jobs.items() if k in wanted}
+
+    written, skipped, failed = {}, {}, {}
+    for name, (make, cmd) in jobs.items():
+        t0 = time.perf_counter()
+        stem = out / name
+        try:
+            paths = make(stem)
+            written[name] = (paths, "/usr/bin/python3 " + cmd.format(out=stem))
+            print(f"make_figures: {name}: wrote {', '.join(str(x) for x in paths)} "
+                  f"({time.perf_counter() - t0:.1f} s)")
+        except figures.Skip as e:
+            skipped[name] = str(e)
+            print(f"make_figures: {name}: skipped: {e}")
+        except Exception as e:  # noqa: BLE001 - report every figure, then fail
+            failed[name] = f"{type(e).__name__}: {e}"
+            print(f"make_figures: {name}: FAILED: {e}", file=sys.stderr)
+            traceback.print_exc()
+
+    out.mkdir(parents=True, exist_ok=True)
+    lines = ["# sphdrp figures", "",
+             "Each figure with the command that regenerates it (PNG and SVG side by side).", ""]
+    for name, (paths, cmd) in written.items():
+        png = next((x for x in paths if x.suffix == ".png"), paths[0])
+        lines += [f"## {CAPTIONS[name]}", "", f"![{name}]({png.name})", "", f"    {cmd}", ""]
+    if skipped:
+        lines += ["## Skipped", ""] + [f"- {k}: {v}" for k, v in skipped.items()] + [""]
+    if failed:
+        lines += ["## Failed", ""] + [f"- {k}: {v}" for k, v in failed.items()] + [""]
+    (out / "index.md").write_text("\n".join(lines))
+
+    report = data / "report.md"
+    if report.is_file():
+        rel = out.resolve().relative_to(data.resolve()) if out.resolve().is_relative_to(
+            data.resolve()) else out.resolve()
+        section = [BEGIN, "## Figures", "",
+                   "Written by `python/scripts/make_figures.py`; regenerate one with its command.", ""]
+        for name, (paths, cmd) in written.items():
+            png = next((x for x in paths if x.suffix == ".png"), paths[0])
+            section += [f"- {CAPTIONS[name]}: [{png.name}]({rel}/{png.name})", f"  `{cmd}`"]
+        for k, v in skipped.items():
+            section.append(f"- {CAPTIONS[k]}: skipped ({v})")
+        section += ["", END]
+        text = report.read_text()
+        if BEGIN in text and END in text:
+            text = text[:text.index(BEGIN)] + "\n".join(section) + text[text.index(END) + len(END):]
+        else:
+            text = text.rstrip("\n") + "\n\n" + "\n".join(section) + "\n"
+        report.write_text(text)
+
+    print(f"make_figures: {len(written)} written, {len(skipped)} skipped, {len(failed)} failed "
+          f"-> {out}/index.md")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
