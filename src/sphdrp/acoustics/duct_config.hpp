@@ -1,0 +1,95 @@
+#pragma once
+// Inputs of the duct validation (Section 5 of the paper, issue 4) and their checks.
+//
+// Defaults are Table 1 of the paper: dx = dy = 0.03 m, cubic spline, h = 1.02 dx,
+// dt = 4.4e-5 s (CFL c0 dt/dx = 0.499), rho0 = 1.293 kg/m^3, c0 = 340 m/s, and the source of
+// Eq. 22 read as p = A exp(-(B (t - t0 - x/c0))^2), A = 0.5 Pa, B = 1000 1/s (DESIGN.md).
+// The paper omits the duct's size (Figure 5 is missing); the defaults chosen here are
+//   length 6 m (200 dx), height 0.3 m (10 dx), 20 PML layers beyond the length,
+// so the centre probe (3 m, 0.15 m) sits about 9 duct heights and 8 pulse widths (c0/B =
+// 0.34 m) downstream of the inflow zone. t0 = 4.5/B: at t = 0 the source is
+// exp(-20.25) = 1.6e-9 of A everywhere in the duct (x >= 0), so the pulse starts from rest.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sphdrp/dispersion/time_integrator.hpp"
+
+namespace sphdrp::acoustics {
+
+/// How the particle-pair operators are evaluated.
+enum class OperatorKind {
+  assembled, ///< weights V_j grad_i W_ij built once into a CSR structure (the solver)
+  naive,     ///< kernel re-evaluated for every pair and neighbour lists rebuilt every step
+};
+[[nodiscard]] OperatorKind parse_operator_kind(const std::string& name);
+[[nodiscard]] std::string to_string(OperatorKind k);
+
+/// Boundaries of the scene. The duct (inflow zone on the left, PML on the right, mirror walls
+/// above and below) is the paper's scene; the periodic variants exist for the tests
+/// (a plane wave in a periodic box) and are not exposed on the command line.
+enum class XBoundary { duct, periodic };
+enum class YBoundary { walls, periodic };
+
+/// A requested probe position (m).
+struct ProbePosition {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+/// Parses "X,Y" (metres). Throws std::invalid_argument starting with "--probe".
+[[nodiscard]] ProbePosition parse_probe(std::string_view text);
+
+struct DuctConfig {
+  std::string kernel = "cubic"; ///< built-in name or kernel file (resolve_kernel)
+  double q = 1.02;              ///< h / dx
+  double dx = 0.03;             ///< particle spacing dx = dy (m)
+  double dt = 4.4e-5;           ///< time step (s)
+  Integrator integrator = Integrator::leapfrog;
+  double length = 6.0;          ///< duct length without the PML (m), inflow zone included
+  double height = 0.3;          ///< duct height, wall to wall (m)
+  int pml_layers = 20;          ///< particle columns of PML beyond `length`
+  double pml_alpha = 1.0;       ///< PML peak damping in nepers per dx (sigma_max = alpha c0/dx)
+  int pml_order = 3;            ///< polynomial grading exponent m of sigma(xi) = sigma_max (xi/L)^m
+  std::vector<ProbePosition> probes; ///< empty: the duct's centre (length/2, height/2)
+  std::optional<double> t_end;  ///< default: 2 t0 + x_probe_max / c0 + 1/B
+  OperatorKind op = OperatorKind::assembled;
+  unsigned threads = 0;         ///< 0: all hardware threads
+  int vtk_every = 0;            ///< write a .vtu snapshot every N steps (0: none)
+  std::string out = "duct_out"; ///< output directory
+  bool quiet = false;
+  bool allow_unstable = false;  ///< run even when dt exceeds the computed stability limit
+  double rho0 = 1.293;          ///< kg/m^3
+  double c0 = 340.0;            ///< m/s
+  double amplitude = 0.5;       ///< A (Pa)
+  double bandwidth = 1000.0;    ///< B (1/s)
+  std::optional<double> t0;     ///< source delay (s); default 4.5 / B
+  XBoundary x_boundary = XBoundary::duct;
+  YBoundary y_boundary = YBoundary::walls;
+
+  [[nodiscard]] double source_delay() const { return t0 ? *t0 : 4.5 / bandwidth; }
+  /// The probes actually used (the default centre probe when none is given).
+  [[nodiscard]] std::vector<ProbePosition> effective_probes() const;
+  /// End time actually used.
+  [[nodiscard]] double effective_t_end() const;
+};
+
+/// Checks every value; throws std::invalid_argument whose message starts with the option name
+/// ("--dx: -1 must be finite and > 0"). Probes must lie inside the duct (0 <= x <= length,
+/// 0 <= y <= height).
+void validate(const DuctConfig& config);
+
+/// The keys a TOML config file may contain (the long option names without "--").
+[[nodiscard]] const std::vector<std::string>& config_keys();
+
+/// Applies a TOML file's keys onto `config`. Unknown keys are rejected by name, a malformed
+/// file by its parse error; both as std::invalid_argument starting with "--config" or the key.
+/// `probe` is an array of [x, y] pairs or of "x,y" strings.
+void apply_toml_file(DuctConfig& config, const std::filesystem::path& path);
+/// The same for TOML text (tests).
+void apply_toml_text(DuctConfig& config, std::string_view text, std::string_view source_name = "config");
+
+} // namespace sphdrp::acoustics

@@ -1,0 +1,237 @@
+#include "sphdrp/acoustics/duct_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "sphdrp/dispersion/time_integrator.hpp"
+
+namespace sphdrp::acoustics {
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+double peak_time(const std::vector<double>& t, const std::vector<double>& f, std::size_t b, std::size_t e) {
+  std::size_t k = b;
+  for (std::size_t i = b; i < e; ++i)
+    if (f[i] > f[k]) k = i;
+  if (k == 0 || k + 1 >= f.size()) return t[k];
+  const double a = f[k - 1], c = f[k], d = f[k + 1];
+  const double den = a - 2.0 * c + d;
+  const double off = den != 0.0 ? 0.5 * (a - d) / den : 0.0;
+  return t[k] + off * (t[k + 1] - t[k]);
+}
+
+} // namespace
+
+DuctAnalysis analyse(const DuctSolver& solver, const RunResult& run) {
+  const DuctConfig& c = solver.config();
+  const GaussianPulse& pulse = solver.pulse();
+  const DuctScene& s = solver.scene();
+  const DiscreteDispersion disp(solver.symbol_operator(), c.integrator, c.dx, c.dt, c.c0);
+  DuctAnalysis a;
+  const std::size_t n = run.t.size();
+  const double t_end = n > 0 ? run.t.back() : 0.0;
+  double refl = 0.0;
+  bool covered = true;
+  for (const ProbeSeries& ps : run.probes) {
+    std::vector<double> pe(n);
+    for (std::size_t k = 0; k < n; ++k) pe[k] = pulse.pressure(run.t[k], ps.x);
+    ProbeMetrics m;
+    m.distance = ps.x - s.inflow_edge();
+    std::vector<double> pp = s.periodic_x() ? pe : predict_signal(pe, c.dt, m.distance, c.c0, disp);
+    const double tc = pulse.arrival(ps.x);
+    m.window_begin = tc - pulse.t0;
+    m.window_end = tc + pulse.t0;
+    double e2 = 0.0, ref2 = 0.0, d2 = 0.0, pr2 = 0.0, pmax = 0.0, emax = 0.0;
+    std::size_t b = n, e = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (run.t[k] < m.window_begin || run.t[k] > m.window_end) continue;
+      b = std::min(b, k);
+      e = std::max(e, k + 1);
+      e2 += (ps.p[k] - pe[k]) * (ps.p[k] - pe[k]);
+      ref2 += pe[k] * pe[k];
+      d2 += (ps.p[k] - pp[k]) * (ps.p[k] - pp[k]);
+      pr2 += (pp[k] - pe[k]) * (pp[k] - pe[k]);
+      pmax = std::max(pmax, ps.p[k]);
+      emax = std::max(emax, pe[k]);
+    }
+    if (ref2 > 0.0) {
+      m.rel_l2_error = std::sqrt(e2 / ref2);
+      m.prediction_rel_diff = std::sqrt(d2 / ref2);
+      m.predicted_rel_l2_error = std::sqrt(pr2 / ref2);
+      m.peak_error = (pmax - emax) / emax;
+      m.arrival_shift = peak_time(run.t, ps.p, b, e) - peak_time(run.t, pe, b, e);
+    } else {
+      m.rel_l2_error = m.prediction_rel_diff = m.predicted_rel_l2_error = m.peak_error = m.arrival_shift =
+          std::nan("");
+    }
+    for (std::size_t k = 0; k < n; ++k)
+      m.left_going_max = std::max(m.left_going_max, 0.5 * std::abs(ps.p[k] - c.rho0 * c.c0 * ps.u[k]));
+    refl = std::max(refl, m.left_going_max / c.amplitude);
+    // Earliest return of the pulse's tail from the PML entrance, plus its duration.
+    const double t_return = pulse.t0 + (2.0 * s.duct_length() - ps.x) / c.c0 + pulse.t0;
+    if (t_end < t_return) covered = false;
+    a.metrics.push_back(m);
+    a.p_exact.push_back(std::move(pe));
+    a.p_predicted.push_back(std::move(pp));
+  }
+  a.pml_reflection = refl;
+  a.pml_return_recorded = covered && !s.periodic_x() && s.pml_columns() > 0;
+  if (run.probes.size() >= 2 && !s.periodic_x()) {
+    const auto& p1 = run.probes[0];
+    const auto& p2 = run.probes[1];
+    if (p2.x > p1.x) {
+      a.dispersion_distance = p2.x - p1.x;
+      a.dispersion = measure_phase_speed(p1.p, p2.p, c.dt, a.dispersion_distance, c.c0, disp);
+    }
+  }
+  return a;
+}
+
+std::string probe_csv(const RunResult& run, const DuctAnalysis& a, std::size_t probe) {
+  const ProbeSeries& ps = run.probes.at(probe);
+  std::string out = "t,p,p_exact,p_predicted,u,v\n";
+  out.reserve(run.t.size() * 96);
+  for (std::size_t k = 0; k < run.t.size(); ++k)
+    out += fmt::format("{:.9g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}\n", run.t[k], ps.p[k], a.p_exact[probe][k],
+                       a.p_predicted[probe][k], ps.u[k], ps.v[k]);
+  return out;
+}
+
+std::string dispersion_csv(const DuctAnalysis& a, double dx) {
+  std::string out = "omega,f_hz,kdx,c_measured,c_theory,weight\n";
+  for (const auto& d : a.dispersion)
+    out += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}\n", d.omega, d.omega / (2.0 * pi), d.kdx_theory,
+                       d.c_measured, d.c_theory, d.weight);
+  (void)dx;
+  return out;
+}
+
+std::string summary_json(const DuctSolver& solver, const RunResult& run, const DuctAnalysis& a,
+                         const std::vector<std::string>& files) {
+  using nlohmann::json;
+  const DuctConfig& c = solver.config();
+  const DuctScene& s = solver.scene();
+  const StabilityReport& st = solver.stability();
+  json j;
+  json in;
+  in["kernel"] = c.kernel;
+  in["q"] = c.q;
+  in["dx"] = c.dx;
+  in["dt"] = c.dt;
+  in["integrator"] = to_string(c.integrator);
+  in["length"] = c.length;
+  in["height"] = c.height;
+  in["pml_layers"] = c.pml_layers;
+  in["pml_alpha"] = c.pml_alpha;
+  in["pml_order"] = c.pml_order;
+  in["t_end"] = c.effective_t_end();
+  in["operator"] = to_string(c.op);
+  in["threads"] = c.threads;
+  in["vtk_every"] = c.vtk_every;
+  in["allow_unstable"] = c.allow_unstable;
+  in["rho0"] = c.rho0;
+  in["c0"] = c.c0;
+  json probes_in = json::array();
+  for (const auto& p : c.effective_probes()) probes_in.push_back({p.x, p.y});
+  in["probe"] = probes_in;
+  j["inputs"] = in;
+  j["conventions"] = {
+      {"lattice", "2D square, dx = dy, particle volume V_j = dx^2, particles fixed"},
+      {"q", "h / dx"},
+      {"kernel_resolved", solver.kernel().name()},
+      {"kernel_support_dx", solver.kernel().support_factor() * c.q},
+      {"continuity", "Eq. 11 with the sign corrected: dp_i/dt = -rho0 c0^2 sum_j V_j (u_j - u_i) . grad_i W_ij"},
+      {"momentum", "Eq. 12: du_i/dt = -(1/rho0) sum_j V_j (p_i + p_j) grad_i W_ij"},
+      {"operator", "weights V_j grad_i W_ij from sph_gradient, assembled once into CSR (assembled) or "
+                   "re-evaluated per pair and step with rebuilt neighbour lists (naive)"},
+      {"walls", "mirrored ghost particles at y = 0 and y = ny dx: p even, v odd, u even"},
+      {"source", "p = A exp(-(B (t - t0 - x/c0))^2), u = p / (rho0 c0), imposed exactly in the inflow zone"},
+      {"inflow_zone", "first ceil(kappa q) columns (at least one support)"},
+      {"pml", "Berenger split field normal to x, sigma = alpha (c0/dx) (xi/L)^m, exponential time differencing "
+              "(leapfrog), rigid mirror backing"},
+      {"leapfrog", "staggered: p at t_n, u at t_n + dt/2; probe u(t_n) = mean of u^{n-1/2}, u^{n+1/2}"},
+      {"prediction", "FFT of p_exact at the probe times exp(-i (k_num - omega/c0) d - alpha d), k_num from "
+                     "ModifiedWavenumber along x and the integrator's discrete phase, d = x - x_e"},
+      {"window", "t_c - t0 <= t <= t_c + t0, t_c = t0 + x/c0"}};
+  j["scene"] = {{"nx", s.nx()},
+                {"ny", s.ny()},
+                {"zone_columns", s.zone_columns()},
+                {"pml_columns", s.pml_columns()},
+                {"duct_length_m", s.duct_length()},
+                {"height_m", s.height()},
+                {"inflow_edge_m", s.inflow_edge()}};
+  j["particles"] = s.size();
+  j["steps"] = run.steps;
+  j["wall_s"] = run.wall_s;
+  j["setup_s"] = run.setup_s;
+  const double ps = run.wall_s > 0.0 ? static_cast<double>(s.size()) * static_cast<double>(run.steps) / run.wall_s : 0.0;
+  j["particle_steps_per_s"] = ps;
+  j["bytes_per_step"] = solver.bytes_per_step();
+  j["achieved_bandwidth_gb_s"] = run.wall_s > 0.0 ? solver.bytes_per_step() * static_cast<double>(run.steps) / run.wall_s / 1e9 : 0.0;
+  j["cfl"] = st.cfl;
+  j["cfl_limit"] = st.cfl_limit;
+  j["dt_limit"] = st.dt_limit;
+  j["max_symbol_norm"] = st.max_symbol_norm;
+  j["stable"] = st.stable();
+  j["source"] = {{"A", solver.pulse().amplitude}, {"B", solver.pulse().bandwidth}, {"t0", solver.pulse().t0}};
+  json probes = json::array();
+  for (std::size_t i = 0; i < run.probes.size(); ++i) {
+    const auto& p = run.probes[i];
+    const auto& m = a.metrics[i];
+    auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    probes.push_back({{"requested", {p.requested.x, p.requested.y}},
+                      {"position", {p.x, p.y}},
+                      {"distance_from_inflow_edge", m.distance},
+                      {"window", {m.window_begin, m.window_end}},
+                      {"rel_l2_error", num(m.rel_l2_error)},
+                      {"peak_error", num(m.peak_error)},
+                      {"arrival_shift_s", num(m.arrival_shift)},
+                      {"prediction_rel_diff", num(m.prediction_rel_diff)},
+                      {"predicted_rel_l2_error", num(m.predicted_rel_l2_error)},
+                      {"left_going_max_pa", m.left_going_max},
+                      {"file", fmt::format("probe_{}.csv", i)}});
+  }
+  j["probes"] = probes;
+  j["pml_reflection"] = a.pml_reflection;
+  j["pml_return_recorded"] = a.pml_return_recorded;
+  if (!a.dispersion.empty()) j["dispersion_probe_distance"] = a.dispersion_distance;
+  j["files"] = files;
+  return j.dump(2) + "\n";
+}
+
+std::string vtu_snapshot(const DuctSolver& solver) {
+  const DuctScene& s = solver.scene();
+  const std::size_t n = s.size();
+  std::string out;
+  out.reserve(n * 120 + 1024);
+  out += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
+  out += fmt::format("<UnstructuredGrid>\n<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", n, n);
+  out += "<PointData Scalars=\"p\" Vectors=\"u\">\n<DataArray type=\"Float64\" Name=\"p\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out += fmt::format("{:.9g}\n", solver.p()[i]);
+  out += "</DataArray>\n<DataArray type=\"Float64\" Name=\"u\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out += fmt::format("{:.9g} {:.9g} 0\n", solver.u()[i], solver.v()[i]);
+  out += "</DataArray>\n</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out += fmt::format("{:.9g} {:.9g} 0\n", s.x(s.column(i)), s.y(s.row(i)));
+  out += "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out += fmt::format("{}\n", i);
+  out += "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out += fmt::format("{}\n", i + 1);
+  out += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out += "1\n";
+  out += "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  return out;
+}
+
+std::string pvd_collection(const std::vector<std::pair<double, std::string>>& snapshots) {
+  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [t, f] : snapshots)
+    out += fmt::format("<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);
+  out += "</Collection>\n</VTKFile>\n";
+  return out;
+}
+
+} // namespace sphdrp::acoustics

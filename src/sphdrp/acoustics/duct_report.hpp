@@ -1,0 +1,64 @@
+#pragma once
+// Comparison of a duct run with the exact solution and with the dispersion analysis's
+// prediction, and the text of the outputs (summary JSON, probe CSV, dispersion CSV, VTU/PVD).
+// Writing the files (atomically) is the caller's business.
+//
+// Per probe at the particle position x (the particle nearest to the requested point):
+//  - the pulse window: t in [t_c - t0, t_c + t0], t_c = t0 + x/c0 the exact arrival;
+//  - rel_l2_error = ||p - p_exact|| / ||p_exact|| over the window (the discrete 2-norm);
+//  - peak_error = (max p - max p_exact) / max p_exact;
+//  - arrival_shift = t_peak(p) - t_peak(p_exact), peaks located by a parabola through the
+//    largest sample and its neighbours;
+//  - prediction_rel_diff = ||p - p_predicted|| / ||p_exact|| over the window (prediction.hpp,
+//    distance x - x_e from the inflow zone's edge).
+// pml_reflection: the largest left-going pressure (p - rho0 c0 u)/2 recorded at any probe,
+// divided by A. For a plane wave, p = rho0 c0 u travelling right and p = -rho0 c0 u left, so
+// this isolates what comes back from the outlet (and the inflow interface's own error) even
+// while the incident pulse passes; `pml_return_recorded` says whether t_end is long enough for
+// a reflection from the PML to have reached the probe.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sphdrp/acoustics/duct_solver.hpp"
+#include "sphdrp/acoustics/prediction.hpp"
+
+namespace sphdrp::acoustics {
+
+struct ProbeMetrics {
+  double distance = 0.0;      ///< x - x_e (m)
+  double window_begin = 0.0, window_end = 0.0;
+  double rel_l2_error = 0.0;
+  double peak_error = 0.0;
+  double arrival_shift = 0.0; ///< s; > 0: the numerical pulse is late (slow)
+  double prediction_rel_diff = 0.0;
+  double predicted_rel_l2_error = 0.0; ///< ||p_predicted - p_exact|| / ||p_exact||
+  double left_going_max = 0.0;         ///< max |p - rho0 c0 u| / 2 (Pa)
+};
+
+struct DuctAnalysis {
+  std::vector<std::vector<double>> p_exact, p_predicted; ///< per probe, per recorded step
+  std::vector<ProbeMetrics> metrics;
+  double pml_reflection = 0.0;
+  bool pml_return_recorded = false;
+  std::vector<DispersionSample> dispersion; ///< empty unless two probes at distinct x
+  double dispersion_distance = 0.0;
+};
+
+[[nodiscard]] DuctAnalysis analyse(const DuctSolver& solver, const RunResult& run);
+
+/// Columns t,p,p_exact,p_predicted,u,v.
+[[nodiscard]] std::string probe_csv(const RunResult& run, const DuctAnalysis& analysis, std::size_t probe);
+/// Columns omega,f_hz,kdx,c_measured,c_theory,weight (speeds as ratios to c0).
+[[nodiscard]] std::string dispersion_csv(const DuctAnalysis& analysis, double dx);
+/// summary.json: inputs, conventions, scene, stability, run figures, source and per-probe metrics.
+/// `files` lists the other files written beside it.
+[[nodiscard]] std::string summary_json(const DuctSolver& solver, const RunResult& run, const DuctAnalysis& analysis,
+                                       const std::vector<std::string>& files);
+/// A ParaView .vtu (ASCII unstructured grid of vertices) with p and (u, v) at the solver's time.
+[[nodiscard]] std::string vtu_snapshot(const DuctSolver& solver);
+/// A ParaView .pvd collection of (time, file) pairs.
+[[nodiscard]] std::string pvd_collection(const std::vector<std::pair<double, std::string>>& snapshots);
+
+} // namespace sphdrp::acoustics

@@ -1,0 +1,142 @@
+#pragma once
+// Time integration of the SPH linearised Euler system on the duct (Eqs. 11-13 of the paper):
+//   dp_i/dt = -rho0 c0^2 (div u)_i,      du_i/dt = -(1/rho0) (grad p)_i   (duct_operator.hpp)
+//
+// Integrators (the amplification factors are those of dispersion/time_integrator.hpp):
+//  - leapfrog: staggered Stoermer-Verlet, p at t_n, u at t_{n+1/2}:
+//      u^{n+1/2} = u^{n-1/2} - dt/rho0 grad p^n,   p^{n+1} = p^n - dt rho0 c0^2 div u^{n+1/2}
+//  - rk4: classical four-stage Runge-Kutta on (p, u) at the same times.
+// The inflow zone is imposed exactly (pulse_of(config)) at every step and RK stage time.
+//
+// PML (outlet): Berenger's split field for a layer normal to x, p = p_x + p_y,
+//      dp_x/dt = -rho0 c0^2 d_x u - sigma p_x,   dp_y/dt = -rho0 c0^2 d_y v,
+//      du/dt   = -(1/rho0) d_x p  - sigma u,     dv/dt   = -(1/rho0) d_y p,
+// perfectly matched in the continuum for every angle of incidence; sigma(x) graded
+// polynomially (duct_scene.hpp). The leapfrog advances the damped components by exponential
+// time differencing, f^{n+1} = e^{-sigma dt/2} (e^{-sigma dt/2} f^n + dt RHS), the form used by
+// k-Wave and, for SPH, by the paper's reference 24 (Yang et al., JASA 145 (2019) 204), which is
+// stable for any sigma; RK4 integrates -sigma f as part of the right-hand side
+// (sigma dt <= alpha c0 dt / dx stays well inside RK4's real-axis stability interval).
+//
+// Stability: before running, the largest stable CFL number stability_limit_cfl(integrator,
+// max_symbol_norm(op, square lattice)) is computed and a dt above it is refused, the limit in
+// the message, unless allow_unstable is set.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sphdrp/acoustics/duct_config.hpp"
+#include "sphdrp/acoustics/duct_operator.hpp"
+#include "sphdrp/acoustics/duct_scene.hpp"
+#include "sphdrp/dispersion/gradient_operator.hpp"
+#include "sphdrp/kernels/kernel.hpp"
+
+namespace sphdrp::acoustics {
+
+struct StabilityReport {
+  double max_symbol_norm = 0.0; ///< max |Ghat| dx over the Brillouin zone
+  double cfl = 0.0;             ///< c0 dt / dx
+  double cfl_limit = 0.0;       ///< stability_limit_cfl(integrator, max_symbol_norm)
+  double dt_limit = 0.0;        ///< cfl_limit dx / c0
+  [[nodiscard]] bool stable() const { return cfl <= cfl_limit; }
+};
+
+/// The stability limit of `op` on the square lattice for the configuration's integrator.
+[[nodiscard]] StabilityReport stability_report(const DuctConfig& config, const GradientOperator& op);
+/// Throws std::invalid_argument ("--dt: ...", with the computed limit) when the report is
+/// unstable and config.allow_unstable is false.
+void enforce_stability(const DuctConfig& config, const StabilityReport& report);
+
+class DuctSolver {
+public:
+  /// Validates the configuration, resolves the kernel, builds the scene and the operator
+  /// (assembled once), checks the stability limit, and sets the initial state: everything at
+  /// rest, the inflow zone at its exact values.
+  explicit DuctSolver(const DuctConfig& config);
+
+  /// One time step of dt.
+  void step();
+
+  [[nodiscard]] const DuctConfig& config() const { return config_; }
+  [[nodiscard]] const DuctScene& scene() const { return *scene_; }
+  [[nodiscard]] const Kernel& kernel() const { return kernel_; }
+  [[nodiscard]] const GradientOperator& symbol_operator() const { return symbol_op_; }
+  [[nodiscard]] const PairOperator& pair_operator() const { return *op_; }
+  [[nodiscard]] const StabilityReport& stability() const { return stability_; }
+  [[nodiscard]] const GaussianPulse& pulse() const { return pulse_; }
+
+  [[nodiscard]] long steps() const { return steps_; }
+  /// t_n = n dt (p's time; for the leapfrog, u and v are at t_n - dt/2).
+  [[nodiscard]] double time() const { return static_cast<double>(steps_) * config_.dt; }
+  [[nodiscard]] const std::vector<double>& p() const { return p_; }
+  [[nodiscard]] const std::vector<double>& u() const { return u_; }
+  [[nodiscard]] const std::vector<double>& v() const { return v_; }
+
+  /// Replaces the state (tests: plane waves). For the leapfrog u and v are u^{n-1/2}.
+  /// The PML's split pressure is reset to p_y = 0.
+  void set_state(std::vector<double> p, std::vector<double> u, std::vector<double> v);
+
+  /// Acoustic energy sum_i V (p_i^2 / (2 rho0 c0^2) + rho0 |u_i|^2 / 2) (J per m of depth).
+  [[nodiscard]] double acoustic_energy() const;
+
+  /// Bytes the operator and the state updates move per step (for the achieved bandwidth).
+  [[nodiscard]] double bytes_per_step() const;
+
+private:
+  void impose_zone_pressure(std::vector<double>& p, double t) const;
+  void impose_zone_velocity(std::vector<double>& u, std::vector<double>& v, double t) const;
+  void step_leapfrog();
+  void step_rk4();
+  /// RK4 right-hand side at stage state (p, py, u, v) into (kp, kpy, ku, kv).
+  void rhs(const std::vector<double>& p, const std::vector<double>& py, const std::vector<double>& u,
+           const std::vector<double>& v, std::vector<double>& kp, std::vector<double>& kpy, std::vector<double>& ku,
+           std::vector<double>& kv);
+
+  DuctConfig config_;
+  Kernel kernel_;
+  GradientOperator symbol_op_;
+  std::unique_ptr<DuctScene> scene_;
+  std::unique_ptr<PairOperator> op_;
+  StabilityReport stability_;
+  GaussianPulse pulse_;
+  int threads_ = 1;
+  bool parallel_ = false; ///< OpenMP only for >= 32768 particles
+  long steps_ = 0;
+  std::vector<double> p_, u_, v_;
+  std::vector<double> py_;        ///< split pressure p_y of the PML particles (index - first_pml)
+  std::vector<double> half_decay_; ///< e^{-sigma dt/2} per column
+  std::vector<double> gx_, gy_, divx_, divy_;
+  // RK4 work arrays
+  std::vector<double> p0_, py0_, u0_, v0_, ps_, pys_, us_, vs_, kp_, kpy_, ku_, kv_, ap_, apy_, au_, av_;
+};
+
+/// One probe's record.
+struct ProbeSeries {
+  ProbePosition requested;
+  double x = 0.0, y = 0.0;   ///< the particle used (the nearest one)
+  std::size_t index = 0;
+  std::vector<double> p, u, v;
+};
+
+struct RunResult {
+  std::vector<double> t;      ///< t_n = n dt, n = 0 .. steps - 1
+  std::vector<ProbeSeries> probes;
+  long steps = 0;
+  double wall_s = 0.0;        ///< time stepping only (assembly excluded)
+  double setup_s = 0.0;       ///< scene and operator assembly
+};
+
+struct RunCallbacks {
+  /// Called every few percent with (step, total steps, elapsed wall seconds).
+  std::function<void(long, long, double)> progress;
+  /// Called after steps 0, N, 2N... when vtk_every = N > 0 (and after the last step).
+  std::function<void(const DuctSolver&)> snapshot;
+};
+
+/// Runs the solver to config.effective_t_end(), recording every probe at every step.
+/// The leapfrog's u at t_n is the mean of u^{n-1/2} and u^{n+1/2}.
+[[nodiscard]] RunResult run(DuctSolver& solver, const RunCallbacks& callbacks = {});
+
+} // namespace sphdrp::acoustics
