@@ -8,9 +8,11 @@ add_executable(sphdrp
   cmd_curve.cpp
   cmd_kstar.cpp
   cmd_sweep.cpp
+  cmd_duct.cpp
 )
 find_package(CLI11 QUIET CONFIG) # Debian's libcli11-dev is header-only; the config is optional
 target_link_libraries(sphdrp PRIVATE sphdrp::api sphdrp::core fmt::fmt sphdrp_warnings)
+target_link_libraries(sphdrp PRIVATE sphdrp::acoustics) # sphdrp duct
 if(TARGET CLI11::CLI11)
   target_link_libraries(sphdrp PRIVATE CLI11::CLI11)
 endif()

@@ -20,6 +20,7 @@ void register_kernels(CLI::App& app);
 void register_curve(CLI::App& app);
 void register_kstar(CLI::App& app);
 void register_sweep(CLI::App& app);
+void register_duct(CLI::App& app);
 
 namespace {
 
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
   register_curve(app);
   register_kstar(app);
   register_sweep(app);
+  register_duct(app);
 
   sphdrp::cli::set_command_line(argc, argv);
   const std::string where = subcommand_path(app, argc, argv);
