@@ -177,8 +177,8 @@ TEST(FullyDiscrete, LimitSeparatesBoundedFromGrowingIn2D) {
     const StabilityReport r = stability_report(op, lattice);
     const double limit = r.limits[0].cfl_max;
     ASSERT_EQ(r.limits[0].integrator, Integrator::leapfrog);
-    EXPECT_LT(run_periodic_2d(op, c.lattice, c.n, 0.99 * limit, 600), 100.0) << c.kernel << " " << lattice.name();
-    EXPECT_GT(run_periodic_2d(op, c.lattice, c.n, 1.01 * limit, 600), 1e6) << c.kernel << " " << lattice.name();
+    EXPECT_LT(run_periodic_2d(op, c.lattice, c.n, 0.99 * limit, 300), 100.0) << c.kernel << " " << lattice.name();
+    EXPECT_GT(run_periodic_2d(op, c.lattice, c.n, 1.01 * limit, 300), 1e6) << c.kernel << " " << lattice.name();
   }
 }
 

@@ -21,9 +21,13 @@
 //     an operator without it is scanned over half of the full periodic cell.
 //  2. Dense scan of that domain with spacing h <= pi / (6 R), R the longest offset, i.e. at
 //     least 12 samples per period of the fastest harmonic sin(R k).
-//  3. Local refinement: every grid sample that the Lipschitz bound below cannot exclude (up to
-//     64, the best first, spaced at least 2h apart) is refined by a derivative-free pattern
-//     search on |Ghat|^2 (3^d - 1 neighbours, step halved down to 1e-13).
+//  3. Local refinement: the best grid samples that the Lipschitz bound below cannot exclude
+//     (up to 16, spaced at least 2h apart) are refined by damped Newton steps on
+//     grad |Ghat|^2 = 0 (analytic gradient and Hessian; Levenberg-Marquardt damping raised
+//     until the step increases |Ghat| and stays within 2h), polished by a derivative-free
+//     pattern search (3^d - 1 neighbours, step doubled after a move, halved otherwise, down to
+//     1e-13, at most 300 rounds); the best sample also gets a pattern search from a full-cell
+//     step.
 //  4. A certified upper bound: |Ghat| is Lipschitz with L = sum_j |w_j| |o_j| (because
 //     |sin a - sin b| <= |a - b|), so max |Ghat| <= grid max + L * rho, rho the covering radius
 //     of the grid over the domain. The refined value lies between the grid maximum and it.
