@@ -74,7 +74,23 @@ def _kstar(kernel: str, q: float, lattice: str, criterion: str, tol: float,
 
 
 def _split(table: io.Table, key: str) -> dict[Any, io.Table]:
-    return table.group_by(key) if key in table else {None: table}
+    """Groups of a long-format table by ``key``; a wide table whose curve columns carry a
+    lattice suffix (``kbar_dx_square``, ``kbar_dx_line``, as `sphdrp paper` writes
+    fig2_curve.csv) is split by that suffix; otherwise {None: table}."""
+    if key in table:
+        return table.group_by(key)
+    base = ("kbar_dx", "abs_error", "phase_velocity", "group_velocity")
+    suffixes = [c[len("kbar_dx_"):] for c in table.columns if c.startswith("kbar_dx_")]
+    if "kdx" in table and suffixes:
+        groups = {}
+        for suf in suffixes:
+            cols = {"kdx": table["kdx"]}
+            for b in base:
+                if f"{b}_{suf}" in table:
+                    cols[b] = table[f"{b}_{suf}"]
+            groups[suf] = io.Table(cols, table.meta, table.source)
+        return groups
+    return {None: table}
 
 
 def write_table(path: Path, columns: dict[str, Iterable], meta: Sequence[str] = ()) -> Path:
@@ -100,12 +116,12 @@ def make_fig2(data: Path, out: Path, *, criterion: str = "abs", tol: float = 0.0
     column (long format) or a sibling ``fig2_curve_line.csv`` adds the 1D line curve."""
     data = Path(data)
     path = data if data.suffix == ".csv" else data / "fig2_curve.csv"
-    table = io.read_csv(_require(path, "written by `sphdrp paper`")).require(
-        ["kdx", "kbar_dx", "abs_error"])
+    table = io.read_csv(_require(path, "written by `sphdrp paper`")).require(["kdx"])
     kernel = _meta_str(table, "kernel", "cubic")
     q = _meta_float(table, "q", 1.02)
     groups = _split(table, "lattice")
     if None in groups:
+        table.require(["kbar_dx", "abs_error"])
         lattice = _meta_str(table, "lattice", "square")
         groups = {lattice: table}
         line = path.with_name(path.stem + "_line.csv")
@@ -122,8 +138,14 @@ def make_fig2(data: Path, out: Path, *, criterion: str = "abs", tol: float = 0.0
     return style.save(fig, out)
 
 
-def make_fig3(data: Path, out: Path, *, criterion: str = "abs", tol: float = 0.005) -> list[Path]:
-    """Figure 3 from ``fig3_curves.csv`` (long format with a ``q`` column)."""
+PAPER_FIG3_Q = (1.02, 2.02, 3.02, 4.02)
+
+
+def make_fig3(data: Path, out: Path, *, criterion: str = "abs", tol: float = 0.005,
+              q_values: Sequence[float] | None = PAPER_FIG3_Q) -> list[Path]:
+    """Figure 3 from ``fig3_curves.csv`` (long format with a ``q`` column, and a ``lattice``
+    column: the square lattice is drawn). ``q_values`` selects curves (None: all in the file;
+    the default, the paper's four h, falls back to all when none of them is present)."""
     data = Path(data)
     path = data if data.suffix == ".csv" else data / "fig3_curves.csv"
     table = io.read_csv(_require(path, "written by `sphdrp paper`")).require(["q", "kdx", "kbar_dx"])
@@ -136,6 +158,9 @@ def make_fig3(data: Path, out: Path, *, criterion: str = "abs", tol: float = 0.0
     else:
         sub = groups[lattice]
     curves = {float(q): t for q, t in sub.group_by("q").items()}
+    if q_values is not None:
+        chosen = {q: t for q, t in curves.items() if any(abs(q - v) < 1e-9 for v in q_values)}
+        curves = chosen or curves
     kst, exact = {}, True
     for q, t in curves.items():
         kst[q], ex = _kstar(kernel, q, lattice, criterion, tol, t)
@@ -214,8 +239,9 @@ def _probe_stats(summary: Any, probe: int) -> dict:
 def load_duct_run(run: Path, probe: int = 0) -> dict:
     summary = io.read_json(run / "summary.json")
     table = io.read_csv(run / f"probe_{probe}.csv").require(["t", "p", "p_exact"])
-    q = io.find_key(summary, "q")
-    kernel = io.find_key(summary, "kernel", "cubic")
+    inputs = summary.get("inputs", {}) if isinstance(summary, dict) else {}
+    q = inputs.get("q", io.find_key(summary, "q"))
+    kernel = inputs.get("kernel", io.find_key(summary, "kernel", "cubic"))
     if isinstance(kernel, dict):
         kernel = kernel.get("name", "cubic")
     st = _probe_stats(summary, probe)
@@ -250,10 +276,11 @@ def make_fig_duct_dispersion(roots: Sequence[Path], out: Path) -> list[Path]:
     if not files:
         raise Skip("no dispersion_measured.csv in any duct run (written by `sphdrp duct` with "
                    "two probes on the axis)")
-    t = io.read_csv(files[0])
+    t = io.read_csv(files[0]).require(["f_hz", "c_measured", "c_theory"])
     run = load_duct_run(files[0].parent)
+    c0 = (run["summary"].get("inputs", {}) or {}).get("c0", 340.0)
     fig = plotting.fig_duct_dispersion(
-        t, title=f"duct, {run['kernel']}, $h = {run['q']:g}\\,\\Delta x$: measured against "
+        t, c0=c0, title=f"duct, {run['kernel']}, $h = {run['q']:g}\\,\\Delta x$: measured against "
                  "theoretical phase speed")
     return style.save(fig, out)
 

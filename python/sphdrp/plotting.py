@@ -133,6 +133,7 @@ def fig2(curve: Any, kstar_dx: float | None, *, kernel: str = "cubic", q: float 
                         f"$k^*\\Delta x$ = {approx}{ks:.3f} ({label})", marker="s")
         axe.plot(_col(data, "kdx"), _col(data, "abs_error"), color=c, ls=style.LINESTYLES[i % 4])
     ax.set_ylim(0, math.pi)
+    ax.set_xlabel("")
     ax.set_title(f"Figure 2: asymptotic dispersion relation\n"
                  + curve_title(kernel, q, lattice, criterion=criterion, tol=tol))
     ax.legend(loc="upper left")
@@ -190,30 +191,42 @@ def fig4(sweeps: Mapping[str, Any], peaks: Mapping[str, Sequence[Mapping[str, fl
     for i, (label, data) in enumerate(sweeps.items()):
         ax = axs[i, 0]
         qv, ks = _col(data, "q"), _col(data, "kstar_dx")
+        shade = []
         if show_paper:
-            ax.axvspan(*PAPER_NO_NEIGHBOUR, color="0.85", lw=0,
-                       label=r"no neighbour ($q \leq 0.5$)")
+            shade.append(ax.axvspan(*PAPER_NO_NEIGHBOUR, color="0.85", lw=0,
+                                    label=r"no neighbour in the support ($q \leq 0.5$)"))
             for j, (a, b) in enumerate(PAPER_ZERO_RANGES):
-                ax.axvspan(a, b, facecolor="none", edgecolor=style.color(1), hatch="///",
-                           lw=0, alpha=0.6,
-                           label=r"paper: $k^*\Delta x = 0$" if j == 0 else None)
+                h = ax.axvspan(a, b, facecolor="none", edgecolor=style.color(1), hatch="///",
+                               lw=0, alpha=0.6)
+                if j == 0:
+                    h.set_label(r"paper: $k^*\Delta x = 0$ on $(0.5, 1] \cup [1.89, 2]$")
+                    shade.append(h)
             for j, qp in enumerate(PAPER_PEAK_CHOICES):
-                ax.axvline(qp, color="0.4", lw=0.7, ls=":",
-                           label="paper's runs, $q$ = 1.02, 2.02, 3.02, 4.02" if j == 0 else None)
-        ax.plot(qv, ks, color=style.color(0), lw=1.2, label=f"{kernel}, {label}")
+                h = ax.axvline(qp, color="0.4", lw=0.7, ls=":")
+                if j == 0:
+                    h.set_label("paper's runs: $q$ = 1.02, 2.02, 3.02, 4.02")
+                    shade.append(h)
+        (line,) = ax.plot(qv, ks, color=style.color(0), lw=1.2, label=f"{kernel}, {label}")
+        handles = [line]
         pk = list((peaks or {}).get(label, []))
         if pk:
             px = [p["q"] for p in pk]
             py = [p["kstar_dx"] for p in pk]
-            ax.plot(px, py, "v", color=style.color(1), ms=6, label="peaks")
+            (pm,) = ax.plot(px, py, "v", color=style.color(1), ms=6,
+                            label=r"peaks ($q$: $k^*\Delta x$)")
+            handles.append(pm)
             for a, b in zip(px[:6], py[:6]):
                 ax.annotate(f"{a:.3g}: {b:.3f}", (a, b), textcoords="offset points",
-                            xytext=(4, 5), fontsize=7.5)
+                            xytext=(5, 3), fontsize=7.5)
         ax.set_ylabel(r"$k^*\Delta x$ (rad)")
         ax.set_xlim(0, max(5.0, float(np.nanmax(qv)) if len(qv) else 5.0))
         top = float(np.nanmax(ks)) if len(ks) else 1.0
-        ax.set_ylim(0, max(0.1, 1.18 * top))
-        ax.legend(loc="upper right", ncols=2)
+        ax.set_ylim(0, max(0.1, 1.5 * top))
+        ax.legend(handles=handles, loc="upper right")
+        if i == 0 and shade:
+            from matplotlib.legend import Legend
+            ax.add_artist(Legend(ax, shade, [h.get_label() for h in shade], loc="upper center",
+                                 frameon=False, fontsize=7.5))
         ax.set_title(label, loc="left", fontsize=9.5)
     axs[-1, 0].set_xlabel(r"$q = h/\Delta x$ (smoothing length in particle spacings)")
     fig.suptitle(f"Figure 4: deviating point against smoothing length, {kernel}, "
@@ -386,37 +399,36 @@ def fig_design(kernels: Sequence[Mapping[str, Any]], *, lattice: str = "square",
     return fig
 
 
-def fig_duct_dispersion(measured: Any, *, x: str | None = None, title: str = ""):
-    """Beyond the paper: the phase speed measured in the duct (cross-spectrum of two probes)
-    against the theoretical curve of the dispersion analysis. Plots every other numeric
-    column of ``measured`` against the frequency-like column ``x``."""
-    cols = list(measured.columns if hasattr(measured, "columns") else measured.keys())
-    if x is None:
-        for cand in ("f_hz", "frequency_hz", "frequency", "f", "kdx"):
-            if cand in cols:
-                x = cand
-                break
-        else:
-            x = cols[0]
-    fig, axs = style.new_figure(1, 1)
-    ax = axs[0, 0]
-    xv = _col(measured, x)
-    j = 0
-    for name in cols:
-        if name == x:
-            continue
-        try:
-            y = _col(measured, name)
-        except (TypeError, ValueError):
-            continue
-        is_theory = any(s in name for s in ("theor", "predict", "analysis"))
-        ax.plot(xv, y, ls="--" if is_theory else "-", marker=None if is_theory else "o", ms=3,
-                color=style.color(j), label=name.replace("_", " "))
-        j += 1
-    ax.set_xlabel({"f_hz": "frequency $f$ (Hz)", "frequency_hz": "frequency $f$ (Hz)",
-                   "frequency": "frequency $f$ (Hz)", "f": "frequency $f$ (Hz)",
-                   "kdx": KDX_LABEL}.get(x, x))
-    ax.set_ylabel("phase speed (as given in the file)")
-    ax.legend()
+def fig_duct_dispersion(measured: Any, *, c0: float | None = 340.0, title: str = "",
+                        min_weight: float = 1e-3):
+    """Beyond the paper: the phase speed measured in the duct (cross-spectrum of two probes on
+    the axis; `sphdrp duct`'s dispersion_measured.csv, columns omega, f_hz, kdx, c_measured,
+    c_theory, weight) against the dispersion analysis' c = omega / kbar. Frequencies whose
+    spectral weight is below ``min_weight`` times the largest are left out (no signal there)."""
+    f = _col(measured, "f_hz")
+    cm = _col(measured, "c_measured")
+    ct = _col(measured, "c_theory")
+    w = _col(measured, "weight") if "weight" in measured else np.ones_like(f)
+    keep = w >= min_weight * float(np.nanmax(w)) if len(w) else w > 0
+    fig, axs = style.new_figure(2, 1, figsize=(6.4, 6.0), sharex=True,
+                                gridspec_kw={"height_ratios": [2.2, 1]})
+    ax, axr = axs[0, 0], axs[1, 0]
+    ax.plot(f[keep], ct[keep], color=style.color(0), label="theory: dispersion analysis")
+    ax.plot(f[keep], cm[keep], "o", ms=3.5, color=style.color(1), mfc="none",
+            label="measured in the duct (two-probe cross-spectrum)")
+    if c0:
+        ax.axhline(c0, color=style.REFERENCE_COLOR, lw=0.9, ls="--", label=f"$c_0$ = {c0:g} m/s")
+    ax.set_ylabel("phase speed $c$ (m/s)")
+    ax.legend(loc="lower left")
     ax.set_title(title or "duct: measured against theoretical phase speed")
+    rel = (cm - ct) / ct
+    axr.plot(f[keep], 100 * rel[keep], "o", ms=3, color=style.color(1), mfc="none")
+    axr.axhline(0, color=style.REFERENCE_COLOR, lw=0.8)
+    axr.set_ylabel("measured / theory - 1 (%)")
+    axr.set_xlabel("frequency $f$ (Hz)")
+    if "kdx" in measured and keep.any():
+        kd = _col(measured, "kdx")
+        sec = ax.secondary_xaxis("top", functions=(
+            lambda x: np.interp(x, f[keep], kd[keep]), lambda y: np.interp(y, kd[keep], f[keep])))
+        sec.set_xlabel(KDX_LABEL + " (theory)")
     return fig
