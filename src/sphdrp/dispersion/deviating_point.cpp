@@ -1,6 +1,7 @@
 #include "sphdrp/dispersion/deviating_point.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -106,6 +107,116 @@ double refine(const ModifiedWavenumber& mw, Criterion c, double tol, double a, d
   return root;
 }
 
+// Largest t with |c| + a t + b t^2 + e t^3 <= tol, given |c| < tol and a, b, e >= 0, returned as
+// a lower bound: p(t) = |c| + a t + b t^2 + e t^3 - tol is increasing and convex on t >= 0, so
+// Newton iterates started right of the root stay right of it, and the chord from (0, p(0)) to
+// the last iterate crosses zero left of it.
+double cubic_safe_step(double c, double a, double b, double e, double tol) {
+  const double margin = tol - c;
+  double t = std::numeric_limits<double>::infinity(); // each one-term bound exceeds the root
+  if (a > 0.0) t = std::min(t, margin / a);
+  if (b > 0.0) t = std::min(t, std::sqrt(margin / b));
+  if (e > 0.0 && !(t * t * t * e <= margin)) t = std::cbrt(margin / e); // cbrt only when it is lower
+  if (!std::isfinite(t)) return t;
+  for (int it = 0; it < 3; ++it) {
+    const double p = c + t * (a + t * (b + t * e)) - tol, dp = a + t * (2.0 * b + 3.0 * t * e);
+    if (!(p > 0.0) || !(dp > 0.0)) break;
+    t -= p / dp;
+  }
+  const double p = c + t * (a + t * (b + t * e)) - tol;
+  return p <= 0.0 ? t : t * margin / (p + margin);
+}
+
+// Safeguarded Newton for the crossing of s c(x) = tol in [lo, hi], where c = kbar - x is
+// certified monotone (s c' > 0) on the bracket, s c(lo) <= tol < s c(hi): the root is unique
+// and a step leaving the bracket is replaced by bisection. The start is the root of the
+// quadratic Taylor model at hi (c, c', c'' known from the scan). Newton's error obeys
+// e_next <= L2 e^2 / (2 |c'(x)|) with |c''| <= L2, so the iteration stops once the step e
+// makes that bound (with a factor 4 of slack) fall below 1e-13, or the bracket is below 1e-12:
+// well inside the 1e-10 promise.
+double newton_refine(const ModifiedWavenumber& mw, double sign, double tol, double lo, double hi,
+                     const std::array<double, 3>& jet_hi, double l2) {
+  // g(t) = s c(hi + t) - tol ~ g0 + g1 t + g2 t^2 / 2 on t in [lo - hi, 0].
+  const double g0 = sign * (jet_hi[0] - hi) - tol, g1 = sign * (jet_hi[1] - 1.0), g2 = sign * jet_hi[2];
+  double x = 0.5 * (lo + hi);
+  if (g1 > 0.0) {
+    const double t0 = -g0 / g1;
+    const double t1 = -(g0 + 0.5 * g2 * t0 * t0) / g1;
+    if (hi + t1 > lo && hi + t1 < hi) x = hi + t1;
+    else if (hi + t0 > lo && hi + t0 < hi) x = hi + t0;
+  }
+  for (int it = 0; it < 100; ++it) {
+    const SymbolValue v = mw.at(x);
+    const double g = sign * (v.kbar - x) - tol, dg = sign * (v.dkbar - 1.0);
+    if (g == 0.0) return x;
+    if (g > 0.0) hi = x; else lo = x;
+    double step = dg > 0.0 ? -g / dg : 0.0;
+    if (!(dg > 0.0) || !(x + step > lo && x + step < hi)) {
+      step = 0.5 * (lo + hi) - x; // bisection
+      if (hi - lo < 1e-12) return x + step;
+    } else if (2.0 * l2 * step * step / dg < 1e-13 || hi - lo < 1e-12) {
+      return x + step;
+    }
+    x += step;
+  }
+  return x;
+}
+
+// The scan for the abs criterion in the directional form, c = kbar - x, where the sine series
+// gives c, c', c'' exactly and global bounds |c''| <= L2 = sum |c_m| s_m^2, |c'''| <= L3 =
+// sum |c_m| s_m^3. From a point x with |c(x)| <= tol a step d is taken as the larger of
+//  - a safe step: |c(x+t)| <= |c| + |c'| t + |c''| t^2/2 + L3 t^3/6 <= tol on [0, d]
+//    (and the second-order bound of safe_step, whichever reaches further), and
+//  - a monotone step: c' keeps its sign on [x, x+d] because |c'| - |c''| t - L3 t^2/2 > 0.1 |c'|
+//    (or |c'| - L2 t > 0.1 |c'|), capped near the crossing predicted by the tangent.
+// On a monotone step |c| <= tol at both ends implies |c| <= tol in between, and a failure at
+// x+d on the side c' points to is the unique crossing in the step, refined by newton_refine.
+// So no failure window is stepped over, in fewer evaluations than safe steps alone.
+// Returns the crossing, or kdx_max when the criterion holds up to it; a step that fails where
+// neither certificate applies (rounding, steps clamped to `bracket`) goes to Brent like the
+// general scan.
+double scan_abs_directional(const ModifiedWavenumber& mw, double tol, double kdx_max, double slope_at_origin,
+                            bool& found) {
+  constexpr double bracket = 1e-7;
+  const double l2 = mw.derivative_bound(2), l3 = mw.derivative_bound(3);
+  double x = 0.0, c = 0.0, c1 = slope_at_origin, c2 = 0.0; // c(0) = 0, c''(0) = 0 (odd series)
+  found = false;
+  while (x < kdx_max) {
+    const double a = std::abs(c1), ac = std::abs(c);
+    const double margin = tol - ac;
+    double d = l2 > 0.0 ? 2.0 * margin / (a + std::sqrt(a * a + 2.0 * l2 * margin))
+                        : (a > 0.0 ? margin / a : std::numeric_limits<double>::infinity());
+    d = std::max(d, cubic_safe_step(ac, a, 0.5 * std::abs(c2), l3 / 6.0, tol));
+    bool monotone = false;
+    if (a > 0.0) {
+      const double keep = 0.9 * a; // |c'| may drop by at most this much over the step
+      double dm = l2 > 0.0 ? keep / l2 : std::numeric_limits<double>::infinity();
+      if (l3 > 0.0) dm = std::max(dm, 2.0 * keep / (std::abs(c2) + std::sqrt(c2 * c2 + 2.0 * l3 * keep)));
+      const double sign = c1 > 0.0 ? 1.0 : -1.0;
+      dm = std::min(dm, 1.25 * (tol - sign * c) / a + bracket); // just past the tangent's crossing
+      if (dm > d) {
+        d = dm;
+        monotone = true;
+      }
+    }
+    d = std::max(d, bracket);
+    const double xn = std::min(x + d, kdx_max);
+    const std::array<double, 3> j = mw.jet(xn);
+    const double cn = j[0] - xn;
+    if (std::abs(cn) > tol) {
+      found = true;
+      const double sign = c1 > 0.0 ? 1.0 : -1.0;
+      if (monotone && sign * cn > tol) return newton_refine(mw, sign, tol, x, xn, j, l2);
+      return refine(mw, Criterion::abs, tol, x, xn);
+    }
+    x = xn;
+    c = cn;
+    c1 = j[1] - 1.0;
+    c2 = j[2];
+  }
+  return kdx_max;
+}
+
 struct GslErrorsOff {
   GslErrorsOff() { gsl_set_error_handler_off(); }
 };
@@ -161,6 +272,14 @@ DeviatingPoint deviating_point(const ModifiedWavenumber& mw, const DeviationSett
     return finish(0.0, DeviationStatus::fails_at_origin,
                   fmt::format("criterion '{}' fails as k dx -> 0: kbar/k - 1 = {:.6g} exceeds tol {:g}",
                               to_string(s.criterion), slope_error, s.tol));
+
+  if (s.criterion == Criterion::abs && mw.form() == SymbolForm::directional) {
+    bool found = false;
+    const double k = scan_abs_directional(mw, s.tol, s.kdx_max, slope_error, found);
+    if (found) return finish(k, DeviationStatus::found, "");
+    return finish(s.kdx_max, DeviationStatus::holds_to_limit,
+                  fmt::format("criterion '{}' holds up to k dx = {:.6g}", to_string(s.criterion), s.kdx_max));
+  }
 
   constexpr double bracket = 1e-7;
   constexpr double max_step = 0.05;

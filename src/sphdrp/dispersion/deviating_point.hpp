@@ -6,6 +6,8 @@
 // The scan advances by steps that provably keep the criterion satisfied (bounds on the
 // symbol's derivatives from its sine-series coefficients), so no failure window is stepped
 // over; the crossing is bracketed to 1e-7 and refined with GSL's Brent solver to 1e-10.
+// (For abs in the directional form the scan also takes steps over which c' provably keeps
+// its sign, and refines such a bracket by safeguarded Newton: same k*dx, fewer evaluations.)
 // (For the acoustic form's group criterion the step bound is local, not global: see the .cpp.)
 
 #include <optional>

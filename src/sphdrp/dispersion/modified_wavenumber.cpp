@@ -93,7 +93,6 @@ ModifiedWavenumber::ModifiedWavenumber(const GradientOperator& op, const Vec3& e
   }
   c_.resize(s_.size());
   for (std::size_t m = 0; m < s_.size(); ++m) c_[m] = dot(u, cv_[m]);
-  if (integer_) dense_c_ = c_;
   for (std::size_t m = 0; m < s_.size(); ++m) {
     const double mag = form_ == SymbolForm::directional ? std::abs(c_[m]) : norm(cv_[m]);
     double p = 1.0;
@@ -102,6 +101,69 @@ ModifiedWavenumber::ModifiedWavenumber(const GradientOperator& op, const Vec3& e
       p *= s_[m];
     }
   }
+}
+
+ModifiedWavenumber::ModifiedWavenumber(std::vector<double> frequencies, std::vector<double> coefficients)
+    : form_(SymbolForm::directional), dim_(0), s_(std::move(frequencies)), c_(std::move(coefficients)) {
+  if (s_.size() != c_.size())
+    throw std::invalid_argument(fmt::format("coefficients: {} values for {} frequencies", c_.size(), s_.size()));
+  integer_ = true;
+  for (std::size_t m = 0; m < s_.size(); ++m) {
+    if (!std::isfinite(s_[m]) || !(s_[m] > 0.0) || (m > 0 && !(s_[m] > s_[m - 1])))
+      throw std::invalid_argument(
+          fmt::format("frequencies: {} at index {} must be finite, > 0 and ascending", s_[m], m));
+    // The recurrence paths need the harmonics 1, 2, ..., n in order.
+    if (std::abs(s_[m] - static_cast<double>(m + 1)) > 1e-12) integer_ = false;
+  }
+  for (std::size_t m = 0; m < s_.size(); ++m) {
+    double p = 1.0;
+    for (int n = 0; n < 4; ++n) {
+      bounds_[n] += std::abs(c_[m]) * p;
+      p *= s_[m];
+    }
+  }
+}
+
+std::array<double, 3> ModifiedWavenumber::jet(double x) const {
+  if (form_ == SymbolForm::directional) {
+    // kbar = sum c_m sin(s_m x), kbar' = sum c_m s_m cos(s_m x), kbar'' = -sum c_m s_m^2 sin(s_m x).
+    double k = 0.0, dk = 0.0, d2k = 0.0;
+    if (integer_) {
+      const double c1 = std::cos(x), s1 = std::sin(x);
+      double cm = 1.0, sm = 0.0;
+      for (std::size_t m = 0; m < c_.size(); ++m) {
+        const double cn = cm * c1 - sm * s1;
+        sm = sm * c1 + cm * s1;
+        cm = cn;
+        const double f = static_cast<double>(m + 1), cf = c_[m] * f;
+        k += c_[m] * sm;
+        dk += cf * cm;
+        d2k -= cf * f * sm;
+      }
+    } else {
+      for (std::size_t m = 0; m < s_.size(); ++m) {
+        const double sn = std::sin(s_[m] * x), cs = std::cos(s_[m] * x), cf = c_[m] * s_[m];
+        k += c_[m] * sn;
+        dk += cf * cs;
+        d2k -= cf * s_[m] * sn;
+      }
+    }
+    return {k, dk, d2k};
+  }
+  // Acoustic: |G|'' = (G.G'' + |G'|^2 - (G.G')^2 / |G|^2) / |G|.
+  Vec3 g{}, dg{}, d2g{};
+  for (std::size_t m = 0; m < s_.size(); ++m) {
+    const double sn = std::sin(s_[m] * x), cs = std::cos(s_[m] * x);
+    for (int a = 0; a < 3; ++a) {
+      g[a] += cv_[m][a] * sn;
+      dg[a] += cv_[m][a] * s_[m] * cs;
+      d2g[a] -= cv_[m][a] * s_[m] * s_[m] * sn;
+    }
+  }
+  const double n = norm(g);
+  if (n == 0.0) return {0.0, x == 0.0 ? small_k_slope() : 0.0, 0.0};
+  const double gdg = dot(g, dg);
+  return {n, gdg / n, (dot(g, d2g) + dot(dg, dg) - gdg * gdg / (n * n)) / n};
 }
 
 void ModifiedWavenumber::vector_at(double x, Vec3& g, Vec3& dg) const {
@@ -137,12 +199,12 @@ SymbolValue ModifiedWavenumber::at(double x) const {
     if (integer_) {
       const double c1 = std::cos(x), s1 = std::sin(x);
       double cm = 1.0, sm = 0.0;
-      for (std::size_t m = 0; m < dense_c_.size(); ++m) {
+      for (std::size_t m = 0; m < c_.size(); ++m) {
         const double cn = cm * c1 - sm * s1;
         sm = sm * c1 + cm * s1;
         cm = cn;
-        k += dense_c_[m] * sm;
-        dk += dense_c_[m] * static_cast<double>(m + 1) * cm;
+        k += c_[m] * sm;
+        dk += c_[m] * static_cast<double>(m + 1) * cm;
       }
     } else {
       for (std::size_t m = 0; m < s_.size(); ++m) {
@@ -219,7 +281,7 @@ void ModifiedWavenumber::evaluate(std::span<const double> x, std::span<double> k
     }
     return;
   }
-  const std::size_t M = dense_c_.size();
+  const std::size_t M = c_.size(); // integer case: c_[m] belongs to harmonic m + 1
   std::vector<double> cr(M), ci(M), rr(M), ri(M); // current phasor exp(i m x_i), rotation exp(i m step)
   constexpr std::size_t reseed = 256;
   for (std::size_t i = 0; i < n; ++i) {
@@ -234,8 +296,8 @@ void ModifiedWavenumber::evaluate(std::span<const double> x, std::span<double> k
     }
     double k = 0.0, dk = 0.0;
     for (std::size_t m = 0; m < M; ++m) {
-      k += dense_c_[m] * ci[m];
-      dk += dense_c_[m] * static_cast<double>(m + 1) * cr[m];
+      k += c_[m] * ci[m];
+      dk += c_[m] * static_cast<double>(m + 1) * cr[m];
       const double nr = cr[m] * rr[m] - ci[m] * ri[m];
       ci[m] = ci[m] * rr[m] + cr[m] * ri[m];
       cr[m] = nr;

@@ -11,6 +11,7 @@
 // grid costs one complex multiply per sample and term (Chebyshev-style rotation recurrence),
 // not one call of sin per sample and neighbour.
 
+#include <array>
 #include <span>
 #include <string>
 #include <vector>
@@ -37,6 +38,10 @@ struct SymbolValue {
 class ModifiedWavenumber {
 public:
   ModifiedWavenumber(const GradientOperator& op, const Vec3& direction, SymbolForm form);
+  /// Directional form straight from its sine series kbar dx = sum_m c_m sin(s_m x): distinct
+  /// s_m > 0 ascending, c_m = coefficients[m] (a sweep builds c_m(q) without the operator).
+  /// Throws std::invalid_argument when the sizes differ or an s_m is not finite and > 0.
+  ModifiedWavenumber(std::vector<double> frequencies, std::vector<double> coefficients);
 
   [[nodiscard]] SymbolForm form() const { return form_; }
   [[nodiscard]] std::size_t terms() const { return s_.size(); }
@@ -48,6 +53,8 @@ public:
   /// kbar dx and d kbar/dk at x = k dx.
   [[nodiscard]] SymbolValue at(double x) const;
   [[nodiscard]] double operator()(double x) const { return at(x).kbar; }
+  /// kbar dx, d kbar/dk and d^2 kbar/dk^2 dx at x, in that order (acoustic form: of |Ghat|).
+  [[nodiscard]] std::array<double, 3> jet(double x) const;
   /// kbar/k at x (stable as x -> 0; equals small_k_slope() at x = 0).
   [[nodiscard]] double phase_ratio(double x) const;
   /// d/dx (kbar/k) at x (stable as x -> 0).
@@ -70,7 +77,6 @@ private:
   std::vector<double> s_;  ///< distinct positive projections
   std::vector<double> c_;  ///< directional coefficients
   std::vector<Vec3> cv_;   ///< vector coefficients (acoustic form)
-  std::vector<double> dense_c_; ///< c by integer harmonic 1..n (directional, integer case)
   std::vector<Vec3> dense_cv_;  ///< C by integer harmonic (acoustic, integer case)
   bool integer_ = false;
   double bounds_[4] = {0, 0, 0, 0};

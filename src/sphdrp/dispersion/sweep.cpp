@@ -10,6 +10,88 @@
 #include <fmt/format.h>
 
 namespace sphdrp {
+namespace {
+
+// The directional symbol of the plain SPH gradient along e, prepared once per sweep when every
+// projection s_j = u.o_j (u = e/|e|) of the neighbour list is an integer (the line, and the
+// axes of the square and cubic lattices). Since w_j = f(r_j) o_j with
+// f(r) = -V sigma_d / q^(d+1) w'(r/q) / r (gradient_operator.hpp), the coefficient of
+// sin(m x) is (modified_wavenumber.hpp)
+//   c_m(q) = 2 sum_{j: s_j = m, r_j < kappa q} f(r_j) s_j
+//          = 2 sum_{distinct r < kappa q} f(r) weight(r, m),  weight(r, m) = sum_{r_j = r, s_j = m} s_j,
+// so each q costs one kernel derivative per distinct radius and one multiply-add per
+// (radius, harmonic) pair, with no operator, no sort and no per-neighbour rounding; the
+// result equals ModifiedWavenumber(sph_gradient(...), e, directional) up to the order of the
+// additions.
+struct AxisSeries {
+  std::vector<double> radius;        ///< distinct r of neighbours with s_j > 0, ascending
+  std::vector<std::size_t> first;    ///< terms of radius i: [first[i], first[i + 1])
+  std::vector<std::size_t> harmonic; ///< m - 1
+  std::vector<double> weight;        ///< sum of s_j over the neighbours at that radius and m
+  std::size_t harmonics = 0;
+};
+
+// Empty (radius.empty()) when some projection is not an integer: the sweep then builds each
+// operator. Projections and the integer test follow ModifiedWavenumber's constructor.
+AxisSeries axis_series(const std::vector<Offset>& neighbours, const Vec3& e) {
+  AxisSeries a;
+  const double en = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  if (!(en > 0.0)) return a;
+  const Vec3 u{e[0] / en, e[1] / en, e[2] / en};
+  for (const Offset& o : neighbours) {
+    const double s = u[0] * o.x[0] + u[1] * o.x[1] + u[2] * o.x[2];
+    if (s <= 1e-12) continue;
+    if (std::abs(s - std::round(s)) > 1e-12) return {};
+    const auto h = static_cast<std::size_t>(std::lround(s)) - 1;
+    if (a.radius.empty() || o.r != a.radius.back()) {
+      a.radius.push_back(o.r);
+      a.first.push_back(a.harmonic.size());
+    }
+    std::size_t t = a.first.back();
+    while (t < a.harmonic.size() && a.harmonic[t] != h) ++t;
+    if (t == a.harmonic.size()) {
+      a.harmonic.push_back(h);
+      a.weight.push_back(0.0);
+    }
+    a.weight[t] += s;
+    a.harmonics = std::max(a.harmonics, h + 1);
+  }
+  a.first.push_back(a.harmonic.size());
+  return a;
+}
+
+// The symbol at h = q dx from the prepared series; nullopt-like empty coefficients when no
+// neighbour contributes (the caller then lets sph_gradient report it).
+std::vector<double> axis_coefficients(const AxisSeries& a, const Kernel& kernel, double q, int dim,
+                                      double volume_sigma) {
+  const double radius = kernel.support_radius(q);
+  double qpow = q; // q^(d+1)
+  for (int i = 0; i < dim; ++i) qpow *= q;
+  const double scale = volume_sigma / qpow;
+  std::vector<double> c(a.harmonics, 0.0);
+  double* cm = c.data();
+  const double* rad = a.radius.data();
+  const std::size_t* first = a.first.data();
+  const std::size_t* harmonic = a.harmonic.data();
+  const double* weight = a.weight.data();
+  const std::size_t nr = a.radius.size();
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < nr && rad[i] < radius; ++i) {
+    const double r = rad[i];
+    const double dw = kernel.dwdq(r / q, dim);
+    if (dw == 0.0) continue;
+    const double f2 = 2.0 * (-scale * dw / r);
+    const std::size_t end = first[i + 1];
+    for (std::size_t t = first[i]; t < end; ++t) {
+      cm[harmonic[t]] += f2 * weight[t];
+      used = std::max(used, harmonic[t] + 1);
+    }
+  }
+  c.resize(used);
+  return c;
+}
+
+} // namespace
 
 std::vector<double> sweep_grid(double q_min, double q_max, double q_step) {
   if (!std::isfinite(q_min) || !(q_min > 0.0))
@@ -39,6 +121,15 @@ SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSetti
   const std::vector<Offset> neighbours =
       qs.empty() ? std::vector<Offset>{} : lattice.neighbours(kernel.support_radius(qs.back()) * (1.0 + 1e-12));
 
+  // Fast path (plain operator, directional form, one direction with integer projections).
+  const AxisSeries axis = st.correction == Correction::none && st.form == SymbolForm::directional &&
+                                  !st.all_directions && !neighbours.empty()
+                              ? axis_series(neighbours, st.direction)
+                              : AxisSeries{};
+  const double volume_sigma = lattice.particle_volume() * kernel.sigma(lattice.dim());
+  std::vector<double> harmonics(axis.harmonics);
+  for (std::size_t m = 0; m < harmonics.size(); ++m) harmonics[m] = static_cast<double>(m + 1);
+
   SweepResult result;
   result.points.resize(qs.size());
   unsigned threads = st.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : st.threads;
@@ -50,8 +141,6 @@ SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSetti
     try {
       for (std::size_t i = begin; i < end; ++i) {
         const double q = qs[i];
-        const GradientOperator op =
-            with_correction(sph_gradient(kernel, q, lattice, &neighbours), st.correction);
         SweepPoint& sp = result.points[i];
         sp.q = q;
         const double radius = kernel.support_radius(q);
@@ -59,6 +148,16 @@ SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSetti
             std::lower_bound(neighbours.begin(), neighbours.end(), radius,
                              [](const Offset& o, double r) { return o.r < r; }) -
             neighbours.begin());
+        std::vector<double> c;
+        if (!axis.radius.empty()) c = axis_coefficients(axis, kernel, q, lattice.dim(), volume_sigma);
+        if (!c.empty()) {
+          std::vector<double> s(harmonics.begin(), harmonics.begin() + static_cast<std::ptrdiff_t>(c.size()));
+          const ModifiedWavenumber mw(std::move(s), std::move(c));
+          sp.point = deviating_point(mw, st.deviation);
+          continue;
+        }
+        const GradientOperator op =
+            with_correction(sph_gradient(kernel, q, lattice, &neighbours), st.correction);
         if (st.all_directions) {
           const DirectionalMinimum m = deviating_point_all_directions(op, lattice, st.form, st.deviation);
           sp.point = m.point;
