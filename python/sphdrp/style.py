@@ -9,9 +9,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import sys
+
 import matplotlib
 
-matplotlib.use("Agg")  # figures are files; never needs a display
+if "ipykernel" not in sys.modules and "IPython" not in sys.modules:
+    matplotlib.use("Agg")  # scripts write files and never need a display; notebooks keep inline
 import matplotlib.pyplot as plt  # noqa: E402
 
 __all__ = ["COLORS", "LINESTYLES", "apply", "color", "save", "new_figure"]
