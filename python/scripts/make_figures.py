@@ -109,7 +109,9 @@ def main(argv=None) -> int:
         lines += ["## Skipped", ""] + [f"- {k}: {v}" for k, v in skipped.items()] + [""]
     if failed:
         lines += ["## Failed", ""] + [f"- {k}: {v}" for k, v in failed.items()] + [""]
-    (out / "index.md").write_text("\n".join(lines))
+    tmp = out / "index.md.tmp"
+    tmp.write_text("\n".join(lines))
+    tmp.replace(out / "index.md")
 
     report = data / "report.md"
     if report.is_file():
@@ -128,7 +130,9 @@ def main(argv=None) -> int:
             text = text[:text.index(BEGIN)] + "\n".join(section) + text[text.index(END) + len(END):]
         else:
             text = text.rstrip("\n") + "\n\n" + "\n".join(section) + "\n"
-        report.write_text(text)
+        tmp = report.with_name(report.name + ".tmp")
+        tmp.write_text(text)
+        tmp.replace(report)  # atomic: a reader sees the old or the new report, never half
 
     print(f"make_figures: {len(written)} written, {len(skipped)} skipped, {len(failed)} failed "
           f"-> {out}/index.md")
