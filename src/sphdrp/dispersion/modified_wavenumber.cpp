@@ -281,29 +281,62 @@ void ModifiedWavenumber::evaluate(std::span<const double> x, std::span<double> k
     }
     return;
   }
-  const std::size_t M = c_.size(); // integer case: c_[m] belongs to harmonic m + 1
-  std::vector<double> cr(M), ci(M), rr(M), ri(M); // current phasor exp(i m x_i), rotation exp(i m step)
-  constexpr std::size_t reseed = 256;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i % reseed == 0) {
+  // Lanes: L consecutive samples advance together, each phasor rotated by exp(i m L step), so
+  // the L accumulations per term are independent (and vectorise); per sample and term that is
+  // two multiply-adds for kbar, dkbar and one complex multiply for the rotation.
+  // Every `reseed` samples the phasors restart from exp(i x) and exp(i L step) computed
+  // directly (harmonics by repeated multiplication, error ~ m ulp), which bounds the drift.
+  // L = 4 lanes held as two pairs of a GNU vector type (GCC and Clang) that maps onto one SSE2
+  // register, so the loop vectorises on any x86-64 without -march flags.
+  constexpr std::size_t L = 4;
+  using Pair = double __attribute__((vector_size(2 * sizeof(double))));
+  constexpr std::size_t reseed = 256; // a multiple of L
+  const std::size_t M = c_.size();    // integer case: c_[m] belongs to harmonic m + 1
+  std::vector<Pair> zr(2 * M), zi(2 * M); // lanes 0,1 at 2m and lanes 2,3 at 2m + 1
+  std::vector<double> rr(M), ri(M), cd(M);
+  for (std::size_t m = 0; m < M; ++m) cd[m] = c_[m] * static_cast<double>(m + 1);
+  for (std::size_t i0 = 0; i0 < n; i0 += L) {
+    if (i0 % reseed == 0) {
+      for (std::size_t j = 0; j < L; ++j) {
+        const double xj = i0 + j < n ? x[i0 + j] : x[i0] + static_cast<double>(j) * step;
+        const double c1 = std::cos(xj), s1 = std::sin(xj);
+        double re = 1.0, im = 0.0;
+        for (std::size_t m = 0; m < M; ++m) {
+          const double nr = re * c1 - im * s1;
+          im = im * c1 + re * s1;
+          re = nr;
+          zr[2 * m + j / 2][j % 2] = re;
+          zi[2 * m + j / 2][j % 2] = im;
+        }
+      }
+      const double cl = std::cos(static_cast<double>(L) * step), sl = std::sin(static_cast<double>(L) * step);
+      double re = 1.0, im = 0.0;
       for (std::size_t m = 0; m < M; ++m) {
-        const double f = static_cast<double>(m + 1);
-        cr[m] = std::cos(f * x[i]);
-        ci[m] = std::sin(f * x[i]);
-        rr[m] = std::cos(f * step);
-        ri[m] = std::sin(f * step);
+        const double nr = re * cl - im * sl;
+        im = im * cl + re * sl;
+        re = nr;
+        rr[m] = re;
+        ri[m] = im;
       }
     }
-    double k = 0.0, dk = 0.0;
+    Pair k0 = {0.0, 0.0}, k1 = {0.0, 0.0}, d0 = {0.0, 0.0}, d1 = {0.0, 0.0};
     for (std::size_t m = 0; m < M; ++m) {
-      k += c_[m] * ci[m];
-      dk += c_[m] * static_cast<double>(m + 1) * cr[m];
-      const double nr = cr[m] * rr[m] - ci[m] * ri[m];
-      ci[m] = ci[m] * rr[m] + cr[m] * ri[m];
-      cr[m] = nr;
+      const Pair a0 = zr[2 * m], b0 = zi[2 * m], a1 = zr[2 * m + 1], b1 = zi[2 * m + 1];
+      const double cm = c_[m], cdm = cd[m], wr = rr[m], wi = ri[m];
+      k0 += cm * b0;
+      k1 += cm * b1;
+      d0 += cdm * a0;
+      d1 += cdm * a1;
+      zr[2 * m] = a0 * wr - b0 * wi;
+      zi[2 * m] = b0 * wr + a0 * wi;
+      zr[2 * m + 1] = a1 * wr - b1 * wi;
+      zi[2 * m + 1] = b1 * wr + a1 * wi;
     }
-    kbar[i] = k;
-    dkbar[i] = dk;
+    const double k[L] = {k0[0], k0[1], k1[0], k1[1]}, dk[L] = {d0[0], d0[1], d1[0], d1[1]};
+    for (std::size_t j = 0; j < L && i0 + j < n; ++j) {
+      kbar[i0 + j] = k[j];
+      dkbar[i0 + j] = dk[j];
+    }
   }
 }
 
