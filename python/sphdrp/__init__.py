@@ -40,7 +40,7 @@ try:
 except ImportError:
     _build_info = None
 
-__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "Kernel", "have_core",
+__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "duct", "Kernel", "have_core",
            "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
@@ -149,6 +149,54 @@ def sweep(*, kernel: str = "cubic", dim: int | None = None, lattice: str | None 
         all_directions=all_directions, form=form, correction=correction, criterion=criterion,
         tol=tol, q_min=q_min, q_max=q_max, q_step=q_step, min_prominence=min_prominence,
         threads=threads))
+
+
+def duct(*, config: str | None = None, kernel: str | None = None, q: float | None = None,
+         dx: float | None = None, dt: float | None = None, integrator: str | None = None,
+         length: float | None = None, height: float | None = None, pml_layers: int | None = None,
+         pml_alpha: float | None = None, pml_order: int | None = None, probe=None,
+         t_end: float | None = None, operator: str | None = None, threads: int | None = None,
+         allow_unstable: bool = False, rho0: float | None = None, c0: float | None = None,
+         out: str | None = None) -> dict:
+    """``sphdrp duct``: the 2D duct of Section 5 (Figure 6). Options not given take the
+    command line's defaults (Table 1); ``probe`` is a list of (x, y) in metres or "x,y".
+
+    Returns {"summary": the summary.json dict, "probes": [NumPy columns t, p, p_exact,
+    p_predicted, u, v per probe], "dispersion": the dispersion_measured.csv columns or None}.
+    With ``out``, also writes the files the command line writes (summary.json last)."""
+    core = _need_core()
+    if not hasattr(core, "duct"):
+        raise ImportError("this build of sphdrp._core has no duct solver (sphdrp::acoustics)")
+    if probe is not None:
+        if isinstance(probe, str) or (len(probe) == 2 and all(isinstance(v, (int, float)) for v in probe)):
+            probe = [probe]
+        probe = [p if isinstance(p, str) else f"{float(p[0])!r},{float(p[1])!r}" for p in probe]
+    raw = core.duct(config=config, kernel=kernel, q=q, dx=dx, dt=dt, integrator=integrator,
+                    length=length, height=height, pml_layers=pml_layers, pml_alpha=pml_alpha,
+                    pml_order=pml_order, probe=probe, t_end=t_end, operator=operator,
+                    threads=threads, allow_unstable=allow_unstable, rho0=rho0, c0=c0)
+    import json as _json
+    from . import io as _io
+    result = {
+        "summary": _json.loads(raw["summary_json"]),
+        "probes": [_io.read_csv_text(t, f"probe_{i}.csv").to_dict()
+                   for i, t in enumerate(raw["probe_csv"])],
+        "dispersion": (_io.read_csv_text(raw["dispersion_csv"], "dispersion_measured.csv").to_dict()
+                       if raw["dispersion_csv"] else None),
+    }
+    if out is not None:
+        from pathlib import Path as _Path
+        d = _Path(out)
+        d.mkdir(parents=True, exist_ok=True)
+        files = [(f"probe_{i}.csv", t) for i, t in enumerate(raw["probe_csv"])]
+        if raw["dispersion_csv"]:
+            files.append(("dispersion_measured.csv", raw["dispersion_csv"]))
+        files.append(("summary.json", raw["summary_json"]))
+        for name, text in files:
+            tmp = d / (name + ".tmp")
+            tmp.write_text(text)
+            tmp.replace(d / name)
+    return result
 
 
 def __getattr__(name: str):

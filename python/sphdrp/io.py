@@ -22,7 +22,7 @@ from typing import Any, Iterable
 
 import numpy as np
 
-__all__ = ["Table", "read_csv", "read_json", "find_key"]
+__all__ = ["Table", "read_csv", "read_csv_text", "read_json", "find_key"]
 
 
 def _to_number(text: str) -> float | None:
@@ -105,23 +105,31 @@ class Table:
 def read_csv(path: str | Path) -> Table:
     """Read a CSV written by the tools: leading ``#`` lines are metadata, then a header row."""
     path = Path(path)
+    with path.open(newline="") as fh:
+        return _parse_csv(fh, str(path))
+
+
+def read_csv_text(text: str, source: str = "csv text") -> Table:
+    """The same for CSV text in memory (e.g. what the bindings return)."""
+    return _parse_csv(text.splitlines(keepends=True), source)
+
+
+def _parse_csv(lines, source: str) -> Table:
     meta: list[str] = []
     rows: list[list[str]] = []
     header: list[str] | None = None
-    with path.open(newline="") as fh:
-        for line in fh:
-            if header is None and line.startswith("#"):
-                meta.append(line[1:].strip())
-                continue
-            if not line.strip():
-                continue
-            if header is None:
-                header = next(csv.reader([line]))
-                header = [h.strip() for h in header]
-            else:
-                rows.append(next(csv.reader([line])))
+    for line in lines:
+        if header is None and line.startswith("#"):
+            meta.append(line[1:].strip())
+            continue
+        if not line.strip():
+            continue
+        if header is None:
+            header = [h.strip() for h in next(csv.reader([line]))]
+        else:
+            rows.append(next(csv.reader([line])))
     if header is None:
-        raise ValueError(f"{path}: no header row")
+        raise ValueError(f"{source}: no header row")
     columns: dict[str, np.ndarray] = {}
     for i, name in enumerate(header):
         cells = [r[i] if i < len(r) else "" for r in rows]
@@ -130,7 +138,7 @@ def read_csv(path: str | Path) -> Table:
             columns[name] = np.array(nums, dtype=float)
         else:
             columns[name] = np.array([c.strip() for c in cells], dtype=str)
-    return Table(columns, meta, str(path))
+    return Table(columns, meta, source)
 
 
 def read_json(path: str | Path) -> Any:

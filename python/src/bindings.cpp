@@ -13,6 +13,7 @@
 // line the CLI prints after "sphdrp <subcommand>: ". The computation runs without the GIL.
 
 #include <cmath>
+#include <chrono>
 #include <functional>
 #include <optional>
 #include <stdexcept>
@@ -27,6 +28,14 @@
 #include "sphdrp/api/analysis.hpp"
 #include "sphdrp/api/document.hpp"
 #include "sphdrp/kernels/kernel.hpp"
+
+#ifdef SPHDRP_HAVE_ACOUSTICS
+#include <filesystem>
+
+#include "sphdrp/acoustics/duct_config.hpp"
+#include "sphdrp/acoustics/duct_report.hpp"
+#include "sphdrp/acoustics/duct_solver.hpp"
+#endif
 
 namespace py = pybind11;
 using sphdrp::api::Json;
@@ -177,6 +186,95 @@ sphdrp::api::OperatorRequest operator_request(const std::optional<std::string>& 
   r.correction = correction;
   return r;
 }
+
+#ifdef SPHDRP_HAVE_ACOUSTICS
+/// Options of `sphdrp duct` (apps/sphdrp/cmd_duct.cpp); std::nullopt = not given.
+struct DuctArgs {
+  std::optional<std::string> config, kernel, integrator, op;
+  std::optional<double> q, dx, dt, length, height, pml_alpha, t_end, rho0, c0;
+  std::optional<long long> pml_layers, pml_order, threads;
+  std::optional<std::vector<std::string>> probe;
+  bool allow_unstable = false;
+};
+
+/// `sphdrp duct` without the files: the same configuration steps (defaults, then the TOML
+/// file, then the options given, then validate), the same solver run and analysis, and the
+/// same texts (summary.json, probe_<i>.csv, dispersion_measured.csv) the CLI writes.
+py::dict run_duct(const DuctArgs& a) {
+  namespace ac = sphdrp::acoustics;
+  // cmd_duct.cpp's option checks, in its option order.
+  if (a.config && !std::filesystem::exists(*a.config))
+    throw std::invalid_argument(fmt::format("--config: File does not exist: {}", *a.config));
+  if (a.q) cli::positive("--q", *a.q);
+  if (a.dx) cli::positive("--dx", *a.dx);
+  if (a.dt) cli::positive("--dt", *a.dt);
+  if (a.integrator) cli::member("--integrator", *a.integrator, {"leapfrog", "rk4"});
+  if (a.length) cli::positive("--length", *a.length);
+  if (a.height) cli::positive("--height", *a.height);
+  if (a.pml_layers) cli::integer_range("--pml-layers", *a.pml_layers, 0, 10000);
+  if (a.pml_alpha) cli::positive("--pml-alpha", *a.pml_alpha);
+  if (a.pml_order) cli::integer_range("--pml-order", *a.pml_order, 1, 8);
+  if (a.t_end) cli::positive("--t-end", *a.t_end);
+  if (a.op) cli::member("--operator", *a.op, {"assembled", "naive"});
+  if (a.threads) cli::integer_range("--threads", *a.threads, 0, 1024);
+  if (a.rho0) cli::positive("--rho0", *a.rho0);
+  if (a.c0) cli::positive("--c0", *a.c0);
+
+  ac::DuctConfig c;
+  if (a.config) ac::apply_toml_file(c, *a.config);
+  if (a.kernel) c.kernel = *a.kernel;
+  if (a.q) c.q = *a.q;
+  if (a.dx) c.dx = *a.dx;
+  if (a.dt) c.dt = *a.dt;
+  if (a.integrator) c.integrator = sphdrp::parse_integrator(*a.integrator);
+  if (a.length) c.length = *a.length;
+  if (a.height) c.height = *a.height;
+  if (a.pml_layers) c.pml_layers = static_cast<int>(*a.pml_layers);
+  if (a.pml_alpha) c.pml_alpha = *a.pml_alpha;
+  if (a.pml_order) c.pml_order = static_cast<int>(*a.pml_order);
+  if (a.probe) {
+    c.probes.clear();
+    for (const auto& p : *a.probe) c.probes.push_back(ac::parse_probe(p));
+  }
+  if (a.t_end) c.t_end = *a.t_end;
+  if (a.op) c.op = ac::parse_operator_kind(*a.op);
+  if (a.threads) c.threads = static_cast<unsigned>(*a.threads);
+  if (a.allow_unstable) c.allow_unstable = true;
+  if (a.rho0) c.rho0 = *a.rho0;
+  if (a.c0) c.c0 = *a.c0;
+  c.quiet = true;
+  ac::validate(c);
+
+  std::string summary, dispersion;
+  std::vector<std::string> probes;
+  {
+    py::gil_scoped_release release;
+    const auto t_setup = std::chrono::steady_clock::now();
+    ac::DuctSolver solver(c);
+    const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
+    ac::RunResult result = ac::run(solver);
+    result.setup_s = setup_s;
+    const ac::DuctAnalysis analysis = ac::analyse(solver, result);
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < result.probes.size(); ++i) {
+      probes.push_back(ac::probe_csv(result, analysis, i));
+      names.push_back(fmt::format("probe_{}.csv", i));
+    }
+    if (!analysis.dispersion.empty()) {
+      dispersion = ac::dispersion_csv(analysis, c.dx);
+      names.emplace_back("dispersion_measured.csv");
+    }
+    summary = ac::summary_json(solver, result, analysis, names);
+  }
+  py::dict d;
+  d["summary_json"] = summary;
+  py::list pl;
+  for (const auto& p : probes) pl.append(py::str(p));
+  d["probe_csv"] = pl;
+  d["dispersion_csv"] = dispersion.empty() ? py::object(py::none()) : py::object(py::str(dispersion));
+  return d;
+}
+#endif
 
 std::string command_line(const std::string& call) { return "python: sphdrp." + call; }
 
@@ -341,6 +439,34 @@ PYBIND11_MODULE(_core, m) {
       py::arg("min_prominence") = 0.005, py::arg("threads") = 0,
       "`sphdrp sweep`: k*dx against q = h/dx (Figure 4). Table columns q, kstar_dx, ppw, neighbours; "
       "`peaks` lists the local maxima.");
+
+#ifdef SPHDRP_HAVE_ACOUSTICS
+  // ---- duct ---------------------------------------------------------------------------------
+  m.def(
+      "duct",
+      [](const std::optional<std::string>& config, const std::optional<std::string>& kernel, std::optional<double> q,
+         std::optional<double> dx, std::optional<double> dt, const std::optional<std::string>& integrator,
+         std::optional<double> length, std::optional<double> height, std::optional<long long> pml_layers,
+         std::optional<double> pml_alpha, std::optional<long long> pml_order,
+         const std::optional<std::vector<std::string>>& probe, std::optional<double> t_end,
+         const std::optional<std::string>& op, std::optional<long long> threads, bool allow_unstable,
+         std::optional<double> rho0, std::optional<double> c0) {
+        DuctArgs a;
+        a.config = config; a.kernel = kernel; a.q = q; a.dx = dx; a.dt = dt; a.integrator = integrator;
+        a.length = length; a.height = height; a.pml_layers = pml_layers; a.pml_alpha = pml_alpha;
+        a.pml_order = pml_order; a.probe = probe; a.t_end = t_end; a.op = op; a.threads = threads;
+        a.allow_unstable = allow_unstable; a.rho0 = rho0; a.c0 = c0;
+        return run_duct(a);
+      },
+      py::kw_only(), py::arg("config") = py::none(), py::arg("kernel") = py::none(), py::arg("q") = py::none(),
+      py::arg("dx") = py::none(), py::arg("dt") = py::none(), py::arg("integrator") = py::none(),
+      py::arg("length") = py::none(), py::arg("height") = py::none(), py::arg("pml_layers") = py::none(),
+      py::arg("pml_alpha") = py::none(), py::arg("pml_order") = py::none(), py::arg("probe") = py::none(),
+      py::arg("t_end") = py::none(), py::arg("operator") = py::none(), py::arg("threads") = py::none(),
+      py::arg("allow_unstable") = false, py::arg("rho0") = py::none(), py::arg("c0") = py::none(),
+      "`sphdrp duct`: the 2D duct run (Section 5, Figure 6). Returns the texts of summary.json, probe_<i>.csv "
+      "and dispersion_measured.csv (sphdrp.duct parses them).");
+#endif
 
   // ---- the Kernel value type ------------------------------------------------------------------
   py::class_<sphdrp::Kernel>(m, "Kernel",

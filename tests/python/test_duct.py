@@ -1,0 +1,94 @@
+"""sphdrp.duct equals `sphdrp duct` (same summary, same probe series to the last digit), fails
+like it, and its output feeds Figure 6. Small scenes only (a 1.2 m x 0.18 m duct)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from conftest import png_ok, run_cli
+
+from sphdrp import figures, io
+
+SMALL = ["--length", "1.2", "--height", "0.18"]
+TIMING = {"wall_s", "setup_s", "particle_steps_per_s", "achieved_bandwidth_gb_s"}
+
+
+@pytest.fixture(scope="module")
+def duct(sp):
+    if not hasattr(sp._core, "duct"):
+        pytest.fail("sphdrp._core was built without sphdrp::acoustics")
+    return sp.duct
+
+
+def _no_timing(d: dict) -> dict:
+    return {k: v for k, v in d.items() if k not in TIMING}
+
+
+def test_duct_equals_cli(duct, cli, tmp_path):
+    out = tmp_path / "cli"
+    run_cli(cli, "duct", *SMALL, "--q", "2.02", "--probe", "0.6,0.09", "--probe", "0.9,0.09",
+            "--out", str(out), "--quiet")
+    r = duct(length=1.2, height=0.18, q=2.02, probe=[(0.6, 0.09), "0.9,0.09"])
+    s = json.loads((out / "summary.json").read_text())
+    assert _no_timing(s) == _no_timing(r["summary"])
+    assert len(r["probes"]) == 2
+    for i in range(2):
+        t = io.read_csv(out / f"probe_{i}.csv")
+        assert t.columns == ["t", "p", "p_exact", "p_predicted", "u", "v"]
+        for c in t.columns:
+            np.testing.assert_array_equal(t[c], r["probes"][i][c])
+    assert r["dispersion"] is not None
+    m = io.read_csv(out / "dispersion_measured.csv")
+    for c in m.columns:
+        np.testing.assert_array_equal(m[c], r["dispersion"][c])
+
+
+def test_duct_physics_is_sane(duct):
+    # Independent checks: the exact pulse peaks at A = 0.5 Pa, the SPH pulse arrives close to it,
+    # and the analysis predicts the simulated waveform better than the exact solution does.
+    r = duct(length=1.2, height=0.18)
+    p = r["probes"][0]
+    assert np.max(p["p_exact"]) == pytest.approx(0.5, rel=1e-3)
+    err = r["summary"]["probes"][0]["rel_l2_error"]
+    assert 0 < err < 0.2
+    pred = np.linalg.norm(p["p"] - p["p_predicted"]) / np.linalg.norm(p["p_exact"])
+    assert pred < err
+    # summary.json measures over the pulse window, here over the whole record: nearly equal.
+    assert r["summary"]["probes"][0]["prediction_rel_diff"] == pytest.approx(pred, rel=1e-2)
+
+
+@pytest.mark.parametrize("args,kw", [
+    (["--dx", "-1"], dict(dx=-1)),
+    (["--q", "nan"], dict(q=math.nan)),
+    (["--integrator", "euler"], dict(integrator="euler")),
+    (["--pml-order", "9"], dict(pml_order=9)),
+    (["--operator", "fast"], dict(operator="fast")),
+    (["--probe", "100,0.1"], dict(probe=[(100, 0.1)])),
+    (["--probe", "1;2"], dict(probe=["1;2"])),
+    (["--config", "/nonexistent/duct.toml"], dict(config="/nonexistent/duct.toml")),
+    (["--dt", "1e-3"], dict(dt=1e-3)),
+])
+def test_duct_errors_match_cli(duct, cli, tmp_path, args, kw):
+    p = run_cli(cli, "duct", *args, "--out", str(tmp_path / "o"), "--quiet", check=False)
+    assert p.returncode == 2, p.stderr
+    line = p.stderr.strip()
+    assert line.startswith("sphdrp duct: ") and "\n" not in line
+    with pytest.raises(ValueError) as e:
+        duct(**kw)
+    assert str(e.value) == line[len("sphdrp duct: "):]
+    assert not (tmp_path / "o").exists()
+
+
+def test_figure6_from_real_runs(duct, tmp_path):
+    for q in (1.02, 2.02):
+        duct(length=1.2, height=0.18, q=q, out=str(tmp_path / "duct" / f"q{q}"))
+    paths = figures.make_fig6([tmp_path / "duct"], tmp_path / "fig6")
+    assert png_ok(paths[0])
+    runs = [figures.load_duct_run(r) for r in figures.find_duct_runs([tmp_path / "duct"])]
+    errs = {r["q"]: r["rel_l2_error"] for r in runs}
+    assert set(errs) == {1.02, 2.02}
+    assert errs[1.02] < errs[2.02]  # the paper's Figure 6 ordering, on a small duct
