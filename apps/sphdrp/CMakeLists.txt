@@ -9,6 +9,7 @@ add_executable(sphdrp
   cmd_kstar.cpp
   cmd_sweep.cpp
   cmd_duct.cpp
+  cmd_stability.cpp
 )
 find_package(CLI11 QUIET CONFIG) # Debian's libcli11-dev is header-only; the config is optional
 target_link_libraries(sphdrp PRIVATE sphdrp::api sphdrp::core fmt::fmt sphdrp_warnings)
