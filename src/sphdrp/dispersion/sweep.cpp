@@ -25,6 +25,7 @@ namespace {
 // additions.
 struct AxisSeries {
   std::vector<double> radius;        ///< distinct r of neighbours with s_j > 0, ascending
+  std::vector<double> inv_radius;    ///< 1 / r (multiplications instead of divisions per q)
   std::vector<std::size_t> first;    ///< terms of radius i: [first[i], first[i + 1])
   std::vector<std::size_t> harmonic; ///< m - 1
   std::vector<double> weight;        ///< sum of s_j over the neighbours at that radius and m
@@ -45,6 +46,7 @@ AxisSeries axis_series(const std::vector<Offset>& neighbours, const Vec3& e) {
     const auto h = static_cast<std::size_t>(std::lround(s)) - 1;
     if (a.radius.empty() || o.r != a.radius.back()) {
       a.radius.push_back(o.r);
+      a.inv_radius.push_back(1.0 / o.r);
       a.first.push_back(a.harmonic.size());
     }
     std::size_t t = a.first.back();
@@ -67,20 +69,20 @@ std::vector<double> axis_coefficients(const AxisSeries& a, const Kernel& kernel,
   const double radius = kernel.support_radius(q);
   double qpow = q; // q^(d+1)
   for (int i = 0; i < dim; ++i) qpow *= q;
-  const double scale = volume_sigma / qpow;
+  const double scale = volume_sigma / qpow, inv_q = 1.0 / q;
   std::vector<double> c(a.harmonics, 0.0);
   double* cm = c.data();
   const double* rad = a.radius.data();
+  const double* inv_rad = a.inv_radius.data();
   const std::size_t* first = a.first.data();
   const std::size_t* harmonic = a.harmonic.data();
   const double* weight = a.weight.data();
   const std::size_t nr = a.radius.size();
   std::size_t used = 0;
   for (std::size_t i = 0; i < nr && rad[i] < radius; ++i) {
-    const double r = rad[i];
-    const double dw = kernel.dwdq(r / q, dim);
+    const double dw = kernel.dwdq(rad[i] * inv_q, dim);
     if (dw == 0.0) continue;
-    const double f2 = 2.0 * (-scale * dw / r);
+    const double f2 = -2.0 * scale * dw * inv_rad[i];
     const std::size_t end = first[i + 1];
     for (std::size_t t = first[i]; t < end; ++t) {
       cm[harmonic[t]] += f2 * weight[t];
