@@ -5,7 +5,10 @@
     /usr/bin/python3 python/scripts/make_figures.py --data out --out out/figures
 
 Paper figures (2, 3, 4) come from `sphdrp paper`'s files in --data; Figure 6 and the duct's
-measured phase speed from `sphdrp duct` directories found under --duct (default: --data);
+measured phase speed from `sphdrp duct` directories found under --duct (default: --data).
+When there is none, the four Table 1 runs are made first (unless --no-duct-runs):
+`sphdrp duct --q Q --out DATA/duct/qQ` for Q = 1.02, 2.02, 3.02, 4.02, and one more at
+q = 1.02 with two probes on the axis for the measured phase speed (a second or two each);
 the designed kernels from --kernels (default data/kernels); the stencil and anisotropy
 figures are computed through the bindings. A figure whose data is absent is skipped with a
 message. Writes out/figures/index.md (each figure with the command that regenerates it) and,
@@ -23,7 +26,8 @@ import traceback
 from pathlib import Path
 
 from _common import sphdrp  # noqa: F401  (finds the package)
-from sphdrp import figures
+import sphdrp  # noqa: E402
+from sphdrp import figures  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 BEGIN, END = "<!-- sphdrp figures: begin -->", "<!-- sphdrp figures: end -->"
@@ -40,6 +44,43 @@ CAPTIONS = {
 }
 
 
+DUCT_Q = (1.02, 2.02, 3.02, 4.02)
+
+
+def run_ducts(root: Path, quick: bool = False) -> list[str]:
+    """The Table 1 duct runs for Figure 6 (and two axis probes for the measured phase speed),
+    through the `sphdrp` executable of this build when known, else through the bindings
+    (which give the same files). Returns the commands."""
+    import subprocess
+    small = ["--length", "1.2", "--height", "0.18"] if quick else []
+    jobs = [(f"q{q}", ["--q", repr(q)]) for q in DUCT_Q]
+    jobs.append(("q1.02_two_probes", ["--q", "1.02", "--probe", "2,0.15", "--probe", "4,0.15"]
+                 if not quick else ["--q", "1.02", "--probe", "0.5,0.09", "--probe", "0.9,0.09"]))
+    cli = sphdrp.cli_path()
+    cmds = []
+    for name, args in jobs:
+        out = root / name
+        cmd = ["sphdrp", "duct", *args, *small, "--out", str(out), "--quiet"]
+        cmds.append(" ".join(cmd))
+        if cli and Path(cli).is_file():
+            p = subprocess.run([cli, *cmd[1:]], capture_output=True, text=True, timeout=1800)
+            if p.returncode != 0:
+                print(f"make_figures: {' '.join(cmd)} failed: {p.stderr.strip()}", file=sys.stderr)
+        elif sphdrp.have_core() and hasattr(sphdrp._core, "duct"):
+            kw = {"q": float(args[1])}
+            probes = [args[i + 1] for i, x in enumerate(args) if x == "--probe"]
+            if probes:
+                kw["probe"] = probes
+            if quick:
+                kw.update(length=1.2, height=0.18)
+            sphdrp.duct(out=str(out), **kw)
+        else:
+            print("make_figures: no sphdrp executable or duct binding; duct runs skipped")
+            return []
+        print(f"make_figures: {' '.join(cmd)}")
+    return cmds
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--data", default="out", help="directory written by `sphdrp paper --out`")
@@ -48,6 +89,8 @@ def main(argv=None) -> int:
                    help="duct output directories or their parents (default: DATA)")
     p.add_argument("--kernels", default=str(REPO / "data" / "kernels"),
                    help="directory of designed kernel files")
+    p.add_argument("--no-duct-runs", action="store_true",
+                   help="do not run `sphdrp duct` when no duct output is found")
     p.add_argument("--quick", action="store_true",
                    help="coarser computed figures (tests): fewer samples, 10-degree polar step")
     p.add_argument("--only", default=None, help="comma-separated subset of: " + ", ".join(CAPTIONS))
@@ -57,6 +100,11 @@ def main(argv=None) -> int:
     out = Path(a.out) if a.out else data / "figures"
     duct = [Path(d) for d in a.duct] if a.duct else [data]
     n = 300 if a.quick else 1500
+    duct_cmds = []
+    if not a.no_duct_runs and not figures.find_duct_runs(duct) and (a.only is None or any(
+            x in a.only for x in ("fig6", "fig_duct_dispersion"))):
+        duct_cmds = run_ducts(data / "duct", quick=a.quick)
+        duct = [data / "duct"]
     here = "python/scripts"
     jobs = {
         "fig2": (lambda o: figures.make_fig2(data, o), f"{here}/fig2.py --data {data} --out {{out}}"),
@@ -102,6 +150,8 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     lines = ["# sphdrp figures", "",
              "Each figure with the command that regenerates it (PNG and SVG side by side).", ""]
+    if duct_cmds:
+        lines += ["Duct runs made for Figure 6:", ""] + [f"    {c}" for c in duct_cmds] + [""]
     for name, (paths, cmd) in written.items():
         png = next((x for x in paths if x.suffix == ".png"), paths[0])
         lines += [f"## {CAPTIONS[name]}", "", f"![{name}]({png.name})", "", f"    {cmd}", ""]

@@ -261,7 +261,9 @@ def make_fig6(roots: Sequence[Path], out: Path, *, probe: int = 0,
         raise Skip("no duct run found (a directory with summary.json and probe_0.csv, written "
                    "by `sphdrp duct --out DIR`)")
     by_q = {}
-    for r in runs:  # one run per q: the first found
+    # one run per q: the first found among those with the fewest probes (the centre probe runs)
+    runs.sort(key=lambda r: len(r["summary"].get("probes", [])) if isinstance(r["summary"], dict) else 0)
+    for r in runs:
         by_q.setdefault(r["q"], r)
     fig = plotting.fig6(list(by_q.values()), kernel=str(runs[0]["kernel"]), probe=probe)
     return style.save(fig, out)
@@ -278,9 +280,8 @@ def make_fig_duct_dispersion(roots: Sequence[Path], out: Path) -> list[Path]:
                    "two probes on the axis)")
     t = io.read_csv(files[0]).require(["f_hz", "c_measured", "c_theory"])
     run = load_duct_run(files[0].parent)
-    c0 = (run["summary"].get("inputs", {}) or {}).get("c0", 340.0)
     fig = plotting.fig_duct_dispersion(
-        t, c0=c0, title=f"duct, {run['kernel']}, $h = {run['q']:g}\\,\\Delta x$: measured against "
+        t, title=f"duct, {run['kernel']}, $h = {run['q']:g}\\,\\Delta x$: measured against "
                  "theoretical phase speed")
     return style.save(fig, out)
 

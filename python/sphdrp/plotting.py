@@ -253,10 +253,11 @@ def fig6(runs: Sequence[Mapping[str, Any]], *, kernel: str = "cubic", probe: int
     """
     runs = sorted(runs, key=lambda r: r["q"])
     n = len(runs)
-    ncols = 2 if n > 1 else 1
-    nrows = (n + ncols - 1) // ncols
-    fig, axs = style.new_figure(nrows, ncols, figsize=(4.0 * ncols + 0.8, 2.9 * nrows + 0.6),
-                                sharey=True)
+    panels = n + (1 if n > 1 else 0)  # one panel per h, then all errors together
+    ncols = 2 if panels > 1 else 1
+    nrows = (panels + ncols - 1) // ncols
+    fig, axs = style.new_figure(nrows, ncols, figsize=(4.0 * ncols + 0.8, 2.9 * nrows + 0.6))
+    window = None
     for k, run in enumerate(runs):
         ax = axs[k // ncols, k % ncols]
         d = run["probe"]
@@ -268,6 +269,7 @@ def fig6(runs: Sequence[Mapping[str, Any]], *, kernel: str = "cubic", probe: int
             ax.plot(t, _col(d, "p_predicted"), color=style.color(k), lw=1.0, ls="--",
                     label="predicted by the dispersion analysis")
         a, b = _pulse_window(t, pe)
+        window = (a, b) if window is None else (min(window[0], a), max(window[1], b))
         ax.set_xlim(a, b)
         title = f"$h = {run['q']:g}\\,\\Delta x$"
         err = run.get("rel_l2_error")
@@ -278,11 +280,23 @@ def fig6(runs: Sequence[Mapping[str, Any]], *, kernel: str = "cubic", probe: int
             title += f"\nprediction differs by {pdiff:.2g}"
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("time $t$ (ms)")
-        if k % ncols == 0:
-            ax.set_ylabel("pressure $p$ (Pa)")
+        ax.set_ylabel("pressure $p$ (Pa)")
         if k == 0:
             ax.legend(loc="upper left", fontsize=7.5)
-    for k in range(n, nrows * ncols):
+    if n > 1:
+        ax = axs[n // ncols, n % ncols]
+        for k, run in enumerate(runs):
+            d = run["probe"]
+            t = _col(d, "t") * 1e3
+            ax.plot(t, _col(d, "p") - _col(d, "p_exact"), color=style.color(k),
+                    label=f"$h = {run['q']:g}\\,\\Delta x$")
+        ax.set_xlim(*window)
+        ax.axhline(0, color="0.5", lw=0.6)
+        ax.set_title("error of every run: SPH minus exact", fontsize=9)
+        ax.set_xlabel("time $t$ (ms)")
+        ax.set_ylabel(r"$p - p_\mathrm{exact}$ (Pa)")
+        ax.legend(loc="lower left", fontsize=7.5)
+    for k in range(panels, nrows * ncols):
         axs[k // ncols, k % ncols].set_visible(False)
     fig.suptitle(f"Figure 6: pressure at the duct's centre probe, {kernel} kernel", fontsize=10.5)
     return fig
@@ -399,12 +413,12 @@ def fig_design(kernels: Sequence[Mapping[str, Any]], *, lattice: str = "square",
     return fig
 
 
-def fig_duct_dispersion(measured: Any, *, c0: float | None = 340.0, title: str = "",
-                        min_weight: float = 1e-3):
+def fig_duct_dispersion(measured: Any, *, title: str = "", min_weight: float = 1e-3):
     """Beyond the paper: the phase speed measured in the duct (cross-spectrum of two probes on
     the axis; `sphdrp duct`'s dispersion_measured.csv, columns omega, f_hz, kdx, c_measured,
-    c_theory, weight) against the dispersion analysis' c = omega / kbar. Frequencies whose
-    spectral weight is below ``min_weight`` times the largest are left out (no signal there)."""
+    c_theory, weight, speeds as ratios to c0) against the dispersion analysis' c = omega/kbar.
+    Frequencies whose spectral weight is below ``min_weight`` times the largest are left out
+    (no signal there)."""
     f = _col(measured, "f_hz")
     cm = _col(measured, "c_measured")
     ct = _col(measured, "c_theory")
@@ -416,9 +430,8 @@ def fig_duct_dispersion(measured: Any, *, c0: float | None = 340.0, title: str =
     ax.plot(f[keep], ct[keep], color=style.color(0), label="theory: dispersion analysis")
     ax.plot(f[keep], cm[keep], "o", ms=3.5, color=style.color(1), mfc="none",
             label="measured in the duct (two-probe cross-spectrum)")
-    if c0:
-        ax.axhline(c0, color=style.REFERENCE_COLOR, lw=0.9, ls="--", label=f"$c_0$ = {c0:g} m/s")
-    ax.set_ylabel("phase speed $c$ (m/s)")
+    ax.axhline(1.0, color=style.REFERENCE_COLOR, lw=0.9, ls="--", label="exact: $c = c_0$")
+    ax.set_ylabel("phase speed $c/c_0$ (ratio to the sound speed)")
     ax.legend(loc="lower left")
     ax.set_title(title or "duct: measured against theoretical phase speed")
     rel = (cm - ct) / ct
