@@ -39,6 +39,8 @@ public:
   /// Highest angular frequency that propagates.
   [[nodiscard]] double omega_max() const { return omega_max_; }
   [[nodiscard]] double dx() const { return dx_; }
+  /// k dx at the top of the propagating branch (the first maximum of kbar).
+  [[nodiscard]] double kdx_peak() const { return x_peak_; }
 
 private:
   ModifiedWavenumber mw_;

@@ -1,0 +1,143 @@
+// Tests of `sphdrp duct` run as a subprocess: the files it writes and their content, the
+// config file with flags overriding, and bad input: exit status 2, one stderr line naming the
+// option or key, and no output directory.
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "common/test_support.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using sphdrp::test::Contains;
+using sphdrp::test::StartsWith;
+
+namespace {
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::string t = (fs::temp_directory_path() / "sphdrp_duct_cli_XXXXXX").string();
+    std::vector<char> buf(t.begin(), t.end());
+    buf.push_back('\0');
+    if (::mkdtemp(buf.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path = buf.data();
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct CliRun {
+  int status = -1;
+  std::string err;
+};
+
+CliRun duct(const std::string& args, const TempDir& tmp) {
+  const fs::path err = tmp.path / "stderr.txt";
+  const std::string cmd = fmt::format("{} duct {} 2> {}", SPHDRP_CLI, args, err.string());
+  const int rc = std::system(cmd.c_str());
+  CliRun r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.err = slurp(err);
+  return r;
+}
+
+const char* small = "--length 1.5 --height 0.06 --quiet";
+
+} // namespace
+
+TEST(DuctCli, WritesSummaryAndProbes) {
+  TempDir tmp;
+  const fs::path out = tmp.path / "run";
+  const CliRun r = duct(fmt::format("{} --probe 0.6,0.03 --probe 0.9,0.03 --out {}", small, out.string()), tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(s["inputs"]["kernel"], "cubic");
+  EXPECT_DOUBLE_EQ(s["inputs"]["dt"].get<double>(), 4.4e-5);
+  EXPECT_NEAR(s["cfl"].get<double>(), 0.49867, 1e-5);
+  EXPECT_GT(s["cfl_limit"].get<double>(), s["cfl"].get<double>());
+  EXPECT_EQ(s["particles"].get<int>(), 2 * (50 + 20));
+  EXPECT_GT(s["particle_steps_per_s"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(s["source"]["A"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(s["source"]["t0"].get<double>(), 4.5e-3);
+  ASSERT_EQ(s["probes"].size(), 2u);
+  for (const auto& p : s["probes"]) {
+    EXPECT_GT(p["rel_l2_error"].get<double>(), 0.0);
+    EXPECT_LT(p["prediction_rel_diff"].get<double>(), p["rel_l2_error"].get<double>());
+  }
+  EXPECT_TRUE(s.contains("pml_reflection"));
+  const std::string csv = slurp(out / "probe_1.csv");
+  EXPECT_TRUE(StartsWith(csv, "t,p,p_exact,p_predicted,u,v\n"));
+  const long rows = std::count(csv.begin(), csv.end(), '\n') - 1;
+  EXPECT_EQ(rows, s["steps"].get<long>());
+  EXPECT_TRUE(StartsWith(slurp(out / "dispersion_measured.csv"), "omega,f_hz,kdx,c_measured,c_theory,weight\n"));
+}
+
+TEST(DuctCli, ConfigFileWithFlagsOverriding) {
+  TempDir tmp;
+  const fs::path cfg = tmp.path / "duct.toml";
+  std::ofstream(cfg) << "q = 2.02\nlength = 1.5\nheight = 0.06\nt-end = 0.002\nquiet = true\n";
+  const fs::path out = tmp.path / "run";
+  const CliRun r = duct(fmt::format("--config {} --q 1.02 --out {}", cfg.string(), out.string()), tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = json::parse(slurp(out / "summary.json"));
+  EXPECT_DOUBLE_EQ(s["inputs"]["q"].get<double>(), 1.02);   // the flag
+  EXPECT_DOUBLE_EQ(s["inputs"]["t_end"].get<double>(), 0.002); // the file
+}
+
+TEST(DuctCli, BadInputIsOneLineExitTwoAndNoOutput) {
+  TempDir tmp;
+  const fs::path out = tmp.path / "never";
+  struct Case {
+    std::string args, prefix;
+  };
+  const fs::path bad_toml = tmp.path / "bad.toml";
+  std::ofstream(bad_toml) << "q = = 1\n";
+  const fs::path unknown_toml = tmp.path / "unknown.toml";
+  std::ofstream(unknown_toml) << "q = 1.02\nwidth = 3\n";
+  const std::vector<Case> cases = {
+      {fmt::format("--config {}", bad_toml.string()), "sphdrp duct: --config:"},
+      {fmt::format("--config {}", unknown_toml.string()), "sphdrp duct: width: unknown key"},
+      {"--probe 9,0.01", "sphdrp duct: --probe:"},
+      {"--dx 0", "sphdrp duct: --dx"},
+      {"--dx -0.01", "sphdrp duct: --dx"},
+      {"--dt 1e-3", "sphdrp duct: --dt:"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = duct(fmt::format("{} {} --out {}", small, c.args, out.string()), tmp);
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_TRUE(StartsWith(r.err, c.prefix)) << c.args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  // An unwritable output directory: a read-only parent.
+  const fs::path ro = tmp.path / "ro";
+  fs::create_directory(ro);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+  const bool root = ::access(ro.c_str(), W_OK) == 0; // root ignores permissions
+  const fs::path target = root ? fs::path("/proc/sphdrp_duct_out") : ro / "out";
+  const CliRun r = duct(fmt::format("{} --out {}", small, target.string()), tmp);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(StartsWith(r.err, "sphdrp duct: --out:")) << r.err;
+  EXPECT_FALSE(fs::exists(target));
+  fs::permissions(ro, fs::perms::owner_all);
+}

@@ -1,0 +1,115 @@
+// Tests of sphdrp/acoustics/duct_config.hpp: Table 1 defaults, validation messages, TOML.
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "common/test_support.hpp"
+#include "sphdrp/acoustics/duct_config.hpp"
+#include "sphdrp/acoustics/duct_scene.hpp"
+
+using namespace sphdrp::acoustics;
+using sphdrp::test::Contains;
+using sphdrp::test::invalid_argument_message;
+using sphdrp::test::StartsWith;
+
+TEST(DuctConfig, DefaultsAreTable1) {
+  const DuctConfig c;
+  EXPECT_EQ(c.kernel, "cubic");
+  EXPECT_DOUBLE_EQ(c.q, 1.02);
+  EXPECT_DOUBLE_EQ(c.dx, 0.03);
+  EXPECT_DOUBLE_EQ(c.dt, 4.4e-5);
+  EXPECT_DOUBLE_EQ(c.rho0, 1.293);
+  EXPECT_DOUBLE_EQ(c.c0, 340.0);
+  EXPECT_DOUBLE_EQ(c.amplitude, 0.5);
+  EXPECT_DOUBLE_EQ(c.bandwidth, 1000.0);
+  EXPECT_EQ(c.integrator, sphdrp::Integrator::leapfrog);
+  // DESIGN.md: Table 1's dt is a CFL number of 0.499.
+  EXPECT_NEAR(c.c0 * c.dt / c.dx, 0.49867, 1e-5);
+  validate(c);
+}
+
+TEST(DuctConfig, PulseStartsFromRest) {
+  const DuctConfig c;
+  const GaussianPulse p = pulse_of(c);
+  // At t = 0 the source is below 1e-7 A everywhere in the duct (x >= 0); its peak is A.
+  EXPECT_LT(p.pressure(0.0, 0.0), 1e-7 * c.amplitude);
+  EXPECT_DOUBLE_EQ(p.pressure(p.arrival(1.0), 1.0), c.amplitude);
+  EXPECT_DOUBLE_EQ(p.velocity(p.arrival(2.0), 2.0), c.amplitude / (c.rho0 * c.c0));
+  // Width: exp(-1) at one 1/B from the peak.
+  EXPECT_NEAR(p.pressure(p.arrival(0.0) + 1.0 / c.bandwidth, 0.0), c.amplitude * std::exp(-1.0), 1e-15);
+}
+
+TEST(DuctConfig, DefaultProbeIsTheCentreAndTEndCoversThePulse) {
+  const DuctConfig c;
+  const auto probes = c.effective_probes();
+  ASSERT_EQ(probes.size(), 1u);
+  EXPECT_DOUBLE_EQ(probes[0].x, c.length / 2);
+  EXPECT_DOUBLE_EQ(probes[0].y, c.height / 2);
+  const GaussianPulse p = pulse_of(c);
+  EXPECT_GT(c.effective_t_end(), p.arrival(probes[0].x) + p.t0);
+}
+
+TEST(DuctConfig, ValidationNamesTheOption) {
+  auto bad = [](auto mutate) {
+    DuctConfig c;
+    mutate(c);
+    return invalid_argument_message([&] { validate(c); });
+  };
+  EXPECT_TRUE(StartsWith(bad([](DuctConfig& c) { c.dx = 0.0; }), "--dx: 0 must be finite and > 0"));
+  EXPECT_TRUE(StartsWith(bad([](DuctConfig& c) { c.dx = -1.0; }), "--dx:"));
+  EXPECT_TRUE(StartsWith(bad([](DuctConfig& c) { c.dt = std::nan(""); }), "--dt:"));
+  EXPECT_TRUE(StartsWith(bad([](DuctConfig& c) { c.q = -1.0; }), "--q:"));
+  EXPECT_TRUE(StartsWith(bad([](DuctConfig& c) { c.pml_layers = -1; }), "--pml-layers:"));
+  EXPECT_TRUE(StartsWith(bad([](DuctConfig& c) { c.probes = {{7.0, 0.1}}; }), "--probe:"));
+  EXPECT_TRUE(StartsWith(bad([](DuctConfig& c) { c.probes = {{1.0, -0.01}}; }), "--probe:"));
+  EXPECT_TRUE(StartsWith(bad([](DuctConfig& c) { c.dx = 1.0; }), "--dx:"));
+}
+
+TEST(DuctConfig, ParseProbe) {
+  const ProbePosition p = parse_probe("1.5, 0.25");
+  EXPECT_DOUBLE_EQ(p.x, 1.5);
+  EXPECT_DOUBLE_EQ(p.y, 0.25);
+  EXPECT_TRUE(StartsWith(invalid_argument_message([] { (void)parse_probe("1.5"); }), "--probe:"));
+  EXPECT_TRUE(StartsWith(invalid_argument_message([] { (void)parse_probe("1,2,3"); }), "--probe:"));
+  EXPECT_TRUE(StartsWith(invalid_argument_message([] { (void)parse_probe("a,2"); }), "--probe:"));
+}
+
+TEST(DuctConfig, TomlKeysApply) {
+  DuctConfig c;
+  apply_toml_text(c, R"(
+q = 2.02
+dx = 0.02
+integrator = "rk4"
+pml-layers = 12
+probe = [[1.0, 0.1], "2.0,0.2"]
+t-end = 0.01
+quiet = true
+)");
+  EXPECT_DOUBLE_EQ(c.q, 2.02);
+  EXPECT_DOUBLE_EQ(c.dx, 0.02);
+  EXPECT_EQ(c.integrator, sphdrp::Integrator::rk4);
+  EXPECT_EQ(c.pml_layers, 12);
+  ASSERT_EQ(c.probes.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.probes[1].x, 2.0);
+  EXPECT_DOUBLE_EQ(c.probes[1].y, 0.2);
+  ASSERT_TRUE(c.t_end.has_value());
+  EXPECT_DOUBLE_EQ(*c.t_end, 0.01);
+  EXPECT_TRUE(c.quiet);
+}
+
+TEST(DuctConfig, TomlErrorsNameTheKey) {
+  DuctConfig c;
+  const std::string unknown = invalid_argument_message([&] { apply_toml_text(c, "q = 1.02\nbogus = 3\n"); });
+  EXPECT_TRUE(StartsWith(unknown, "bogus: unknown key"));
+  const std::string malformed = invalid_argument_message([&] { apply_toml_text(c, "q = = 1\n"); });
+  EXPECT_TRUE(StartsWith(malformed, "--config:"));
+  EXPECT_TRUE(Contains(malformed, ":1:"));
+  EXPECT_TRUE(StartsWith(invalid_argument_message([&] { apply_toml_text(c, "q = \"big\"\n"); }), "q: must be a number"));
+  EXPECT_TRUE(StartsWith(invalid_argument_message([&] { apply_toml_text(c, "integrator = \"euler\"\n"); }),
+                         "--integrator:"));
+  EXPECT_TRUE(StartsWith(invalid_argument_message([&] { apply_toml_text(c, "probe = [1.0]\n"); }), "probe:"));
+  // Messages are one line.
+  EXPECT_EQ(unknown.find('\n'), std::string::npos);
+  EXPECT_EQ(malformed.find('\n'), std::string::npos);
+}
