@@ -7,3 +7,4 @@
 # fmt is PRIVATE (the k*dx dump is formatted here).
 add_executable(sphdrp_sweep_bench sweep_bench.cpp)
 target_link_libraries(sphdrp_sweep_bench PRIVATE sphdrp::core benchmark::benchmark fmt::fmt sphdrp_warnings)
+add_subdirectory(duct) # sphdrp_duct_bench (issue 4): bench/duct/CMakeLists.txt
