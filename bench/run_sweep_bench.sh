@@ -2,6 +2,7 @@
 # Sweep benchmark driver (issue 2, "Performance"): sphdrp against its NumPy baseline in one run.
 #
 #   bench/run_sweep_bench.sh [--rounds N] [--build-dir DIR] [--out FILE] [--no-build]
+#                            [--wait-load L]
 #
 # 1. builds sphdrp_sweep_bench (Release) in DIR (default build-bench),
 # 2. dumps sphdrp's k*dx for the 4501-value sweep and checks the NumPy baseline against it,
@@ -14,6 +15,8 @@
 #    commands only (Debian's NumPy here links the reference BLAS, so they have no effect).
 # 4. runs BM_DenseCurve (10^6 samples at q = 4.02),
 # 5. writes the summary JSON (default bench/results/sweep_results.json) and prints one screen.
+# --wait-load L waits (up to 10 minutes) for the 1-minute load average to fall below L first:
+# on a shared machine other jobs move wall times (the JSON records the load either way).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -22,16 +25,19 @@ rounds=5
 build="$root/build-bench"
 out="$here/results/sweep_results.json"
 do_build=1
+wait_load=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --rounds) rounds="$2"; shift 2 ;;
     --build-dir) build="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --no-build) do_build=0; shift ;;
+    --wait-load) wait_load="$2"; shift 2 ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "run_sweep_bench.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
+case "$wait_load" in ""|*[0-9]*) ;; *) echo "--wait-load: '$wait_load' must be a number" >&2; exit 2 ;; esac
 case "$rounds" in ''|*[!0-9]*|0) echo "--rounds: '$rounds' must be a positive integer" >&2; exit 2 ;; esac
 
 py=/usr/bin/python3 # Debian's Python, where numpy is installed
@@ -41,6 +47,14 @@ if [ "$do_build" = 1 ]; then
   ninja -C "$build" -j2 sphdrp_sweep_bench >/dev/null
 fi
 [ -x "$bin" ] || { echo "run_sweep_bench.sh: $bin not found (build it or drop --no-build)" >&2; exit 2; }
+
+if [ -n "$wait_load" ]; then
+  for ((i = 0; i < 120; i++)); do
+    awk -v l="$wait_load" '{ exit !($1 < l) }' /proc/loadavg && break
+    [ "$i" = 0 ] && echo "waiting for load < $wait_load (now $(cut -d' ' -f1 /proc/loadavg))" >&2
+    sleep 5
+  done
+fi
 
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT

@@ -199,7 +199,10 @@ double scan_abs_directional(const ModifiedWavenumber& mw, double tol, double kdx
         monotone = true;
       }
     }
-    d = std::max(d, bracket);
+    if (d < bracket) { // neither certificate reaches this far: a plain bracket, as in the general scan
+      d = bracket;
+      monotone = false;
+    }
     const double xn = std::min(x + d, kdx_max);
     const std::array<double, 3> j = mw.jet(xn);
     const double cn = j[0] - xn;
