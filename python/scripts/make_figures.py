@@ -20,6 +20,7 @@ Exit status: 0 when every figure was written or skipped, 1 when one failed on it
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 import traceback
@@ -79,6 +80,52 @@ def run_ducts(root: Path, quick: bool = False) -> list[str]:
             return []
         print(f"make_figures: {' '.join(cmd)}")
     return cmds
+
+
+def fig6_ordering(roots, commands) -> list[str]:
+    """Report lines: Figure 6's claim (the error grows with h; h = 1.02 dx is best) against the
+    duct runs found, with the analysis' prediction beside each."""
+    runs = []
+    for r in figures.find_duct_runs(roots):
+        try:
+            d = figures.load_duct_run(r)
+        except (ValueError, KeyError, OSError):
+            continue
+        if len(d["summary"].get("probes", [])) == 1 and str(d["kernel"]) == "cubic":
+            runs.append(d)
+    if not runs:
+        return []
+    by_q = {}
+    for d in runs:
+        by_q.setdefault(d["q"], d)
+    qs = sorted(by_q)
+    errs = [by_q[q]["rel_l2_error"] for q in qs]
+    increasing = all(a < b for a, b in zip(errs, errs[1:]))
+    cmd_for = {}
+    for c in commands:
+        parts = c.split()
+        if "--q" in parts and "--probe" not in parts:
+            cmd_for[float(parts[parts.index("--q") + 1])] = c
+    lines = ["", "### Figure 6: the duct's centre probe (cubic spline, Table 1)", "",
+             "The paper: h = 1.02 dx gives results \"almost the same as the exact results\" and the "
+             "error grows with the smoothing length. Measured (rel. L2 error of the centre probe "
+             "against the exact pulse; the analysis' predicted waveform against the simulated one):", "",
+             "| h/dx | rel_l2_error | prediction_rel_diff | command |", "|---|---|---|---|"]
+    for q in qs:
+        d = by_q[q]
+        e, pr = d["rel_l2_error"], d["prediction_rel_diff"]
+        lines.append(f"| {q:g} | {e:.4g} | {pr:.3g} | `{cmd_for.get(q, 'sphdrp duct --q ' + repr(q))}` |"
+                     if e is not None and pr is not None else f"| {q:g} | {e} | {pr} | |")
+    lines += ["", f"Error strictly increasing with h: {'yes' if increasing else 'no'} "
+              f"(the paper's ordering {'holds' if increasing else 'does not hold'})."]
+    return lines
+
+
+def _write(path: Path, text: str) -> None:
+    """Atomic: a reader sees the old or the new file, never half of one."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
 
 
 def main(argv=None) -> int:
@@ -148,20 +195,34 @@ def main(argv=None) -> int:
             traceback.print_exc()
 
     out.mkdir(parents=True, exist_ok=True)
+    # figures.json keeps every figure's last state, so a partial run (--only) updates its
+    # entries and the index still lists them all.
+    state_path = out / "figures.json"
+    state = json.loads(state_path.read_text()) if state_path.is_file() else {}
+    for name, (paths, cmd) in written.items():
+        state[name] = {"status": "written", "files": [x.name for x in paths], "command": cmd}
+    for name, why in skipped.items():
+        state[name] = {"status": "skipped", "reason": why}
+    for name, why in failed.items():
+        state[name] = {"status": "failed", "reason": why}
+    if duct_cmds:
+        state["_duct_runs"] = duct_cmds
+    _write(state_path, json.dumps(state, indent=2) + "\n")
+    order = [n for n in CAPTIONS if n in state]
     lines = ["# sphdrp figures", "",
              "Each figure with the command that regenerates it (PNG and SVG side by side).", ""]
-    if duct_cmds:
-        lines += ["Duct runs made for Figure 6:", ""] + [f"    {c}" for c in duct_cmds] + [""]
-    for name, (paths, cmd) in written.items():
-        png = next((x for x in paths if x.suffix == ".png"), paths[0])
-        lines += [f"## {CAPTIONS[name]}", "", f"![{name}]({png.name})", "", f"    {cmd}", ""]
-    if skipped:
-        lines += ["## Skipped", ""] + [f"- {k}: {v}" for k, v in skipped.items()] + [""]
-    if failed:
-        lines += ["## Failed", ""] + [f"- {k}: {v}" for k, v in failed.items()] + [""]
-    tmp = out / "index.md.tmp"
-    tmp.write_text("\n".join(lines))
-    tmp.replace(out / "index.md")
+    if state.get("_duct_runs"):
+        lines += ["Duct runs made for Figure 6:", ""] + [f"    {c}" for c in state["_duct_runs"]] + [""]
+    for name in order:
+        e = state[name]
+        if e["status"] == "written":
+            png = next((f for f in e["files"] if f.endswith(".png")), e["files"][0])
+            lines += [f"## {CAPTIONS[name]}", "", f"![{name}]({png})", "", f"    {e['command']}", ""]
+    rest = [n for n in order if state[n]["status"] != "written"]
+    if rest:
+        lines += ["## Not written", ""] + [f"- {n}: {state[n]['status']}: {state[n]['reason']}"
+                                           for n in rest] + [""]
+    _write(out / "index.md", "\n".join(lines))
 
     report = data / "report.md"
     if report.is_file():
@@ -169,20 +230,21 @@ def main(argv=None) -> int:
             data.resolve()) else out.resolve()
         section = [BEGIN, "## Figures", "",
                    "Written by `python/scripts/make_figures.py`; regenerate one with its command.", ""]
-        for name, (paths, cmd) in written.items():
-            png = next((x for x in paths if x.suffix == ".png"), paths[0])
-            section += [f"- {CAPTIONS[name]}: [{png.name}]({rel}/{png.name})", f"  `{cmd}`"]
-        for k, v in skipped.items():
-            section.append(f"- {CAPTIONS[k]}: skipped ({v})")
+        for name in order:
+            e = state[name]
+            if e["status"] == "written":
+                png = next((f for f in e["files"] if f.endswith(".png")), e["files"][0])
+                section += [f"- {CAPTIONS[name]}: [{png}]({rel}/{png})", f"  `{e['command']}`"]
+            else:
+                section.append(f"- {CAPTIONS[name]}: {e['status']} ({e['reason']})")
+        section += fig6_ordering(duct, state.get("_duct_runs", []))
         section += ["", END]
         text = report.read_text()
         if BEGIN in text and END in text:
             text = text[:text.index(BEGIN)] + "\n".join(section) + text[text.index(END) + len(END):]
         else:
             text = text.rstrip("\n") + "\n\n" + "\n".join(section) + "\n"
-        tmp = report.with_name(report.name + ".tmp")
-        tmp.write_text(text)
-        tmp.replace(report)  # atomic: a reader sees the old or the new report, never half
+        _write(report, text)
 
     print(f"make_figures: {len(written)} written, {len(skipped)} skipped, {len(failed)} failed "
           f"-> {out}/index.md")

@@ -24,7 +24,7 @@ def test_make_figures_on_small_data(small_data, tmp_path):
         assert (figs / f"{name}.svg").stat().st_size > 5000
     assert "fig_design: skipped" in p.stdout
     index = (figs / "index.md").read_text()
-    assert "fig2.png" in index and "python/scripts/fig2.py" in index and "Skipped" in index
+    assert "fig2.png" in index and "python/scripts/fig2.py" in index and "Not written" in index
     report = (data / "report.md").read_text()
     assert report.startswith("# report") and "## Figures" in report
     # Re-running replaces the section instead of appending a second one.
