@@ -9,6 +9,7 @@ add_executable(sphdrp
   cmd_kstar.cpp
   cmd_sweep.cpp
   cmd_duct.cpp
+  cmd_paper.cpp
   cmd_stability.cpp
 )
 find_package(CLI11 QUIET CONFIG) # Debian's libcli11-dev is header-only; the config is optional
@@ -17,3 +18,5 @@ target_link_libraries(sphdrp PRIVATE sphdrp::acoustics) # sphdrp duct
 if(TARGET CLI11::CLI11)
   target_link_libraries(sphdrp PRIVATE CLI11::CLI11)
 endif()
+# CLI11 is a large header: precompile it once instead of in every cmd_*.cpp.
+target_precompile_headers(sphdrp PRIVATE <CLI/CLI.hpp>)

@@ -3,6 +3,7 @@
 add_library(sphdrp_api
   analysis.cpp
   document.cpp
+  paper.cpp
 )
 add_library(sphdrp::api ALIAS sphdrp_api)
 target_compile_features(sphdrp_api PUBLIC cxx_std_20)

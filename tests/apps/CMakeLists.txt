@@ -1,0 +1,8 @@
+# Tests of the `sphdrp` command line: the built binary is run through SPHDRP_CLI and its
+# output compared with sphdrp::core values computed here, and with REFERENCES.md.
+if(TARGET sphdrp)
+  sphdrp_add_test(sphdrp_cli_test SOURCES cli_test.cpp LIBS sphdrp::api nlohmann_json::nlohmann_json)
+  target_include_directories(sphdrp_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(sphdrp_cli_test PRIVATE SPHDRP_CLI="$<TARGET_FILE:sphdrp>")
+  add_dependencies(sphdrp_cli_test sphdrp)
+endif()
