@@ -2,6 +2,7 @@
 add_library(sphdrp_core
   sphdrp/kernels/kernel.cpp
   sphdrp/kernels/kernel_file.cpp
+  sphdrp/kernels/spline_kernel.cpp
   sphdrp/lattice/lattice.cpp
   sphdrp/dispersion/stencil.cpp
   sphdrp/dispersion/gradient_operator.cpp

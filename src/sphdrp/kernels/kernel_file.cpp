@@ -1,11 +1,311 @@
 #include "sphdrp/kernels/kernel_file.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "sphdrp/lattice/lattice.hpp"
+
 namespace sphdrp {
+namespace {
+
+using json = nlohmann::json;
+
+// Normalisation tolerance of the loader (issue 3: "checks normalisation (1e-10)").
+constexpr double normalisation_tol = 1e-10;
+
+// One-line error "<origin>: <field>: <what>".
+[[noreturn]] void fail(const std::string& origin, const std::string& field, const std::string& what) {
+  throw std::runtime_error(fmt::format("{}: {}: {}", origin, field, what));
+}
+
+struct Reader {
+  const std::string& origin;
+
+  const json& member(const json& obj, const std::string& parent, const char* key) const {
+    const std::string field = parent.empty() ? key : parent + "." + key;
+    if (!obj.is_object()) fail(origin, parent.empty() ? "(top level)" : parent, "must be a JSON object");
+    const auto it = obj.find(key);
+    if (it == obj.end()) fail(origin, field, "missing required field");
+    return *it;
+  }
+  const json* optional_member(const json& obj, const char* key) const {
+    const auto it = obj.find(key);
+    return it == obj.end() || it->is_null() ? nullptr : &*it;
+  }
+  static std::string join(const std::string& parent, const char* key) {
+    return parent.empty() ? key : parent + "." + key;
+  }
+  double number(const json& v, const std::string& field) const {
+    if (!v.is_number()) fail(origin, field, fmt::format("must be a number, got {}", v.type_name()));
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail(origin, field, "must be finite");
+    return x;
+  }
+  double number(const json& obj, const std::string& parent, const char* key) const {
+    return number(member(obj, parent, key), join(parent, key));
+  }
+  std::optional<double> optional_number(const json& obj, const std::string& parent, const char* key) const {
+    const json* v = optional_member(obj, key);
+    if (v == nullptr) return std::nullopt;
+    return number(*v, join(parent, key));
+  }
+  std::string string(const json& obj, const std::string& parent, const char* key) const {
+    const json& v = member(obj, parent, key);
+    if (!v.is_string()) fail(origin, join(parent, key), fmt::format("must be a string, got {}", v.type_name()));
+    return v.get<std::string>();
+  }
+  bool boolean(const json& obj, const std::string& parent, const char* key) const {
+    const json& v = member(obj, parent, key);
+    if (!v.is_boolean()) fail(origin, join(parent, key), fmt::format("must be true or false, got {}", v.type_name()));
+    return v.get<bool>();
+  }
+  long long integer(const json& obj, const std::string& parent, const char* key) const {
+    const json& v = member(obj, parent, key);
+    if (!v.is_number_integer()) fail(origin, join(parent, key), fmt::format("must be an integer, got {}", v.type_name()));
+    return v.get<long long>();
+  }
+  std::vector<double> numbers(const json& obj, const std::string& parent, const char* key) const {
+    const json& v = member(obj, parent, key);
+    const std::string field = join(parent, key);
+    if (!v.is_array()) fail(origin, field, fmt::format("must be an array of numbers, got {}", v.type_name()));
+    std::vector<double> out;
+    out.reserve(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) out.push_back(number(v[i], fmt::format("{}[{}]", field, i)));
+    return out;
+  }
+};
+
+KernelFile parse(const json& j, const std::string& origin) {
+  const Reader rd{origin};
+  KernelFile f;
+  const std::string format = rd.string(j, "", "format");
+  if (format != kernel_file_format)
+    fail(origin, "format", fmt::format("'{}' is not '{}'", format, kernel_file_format));
+  const long long version = rd.integer(j, "", "version");
+  if (version != kernel_file_version)
+    fail(origin, "version", fmt::format("{} is not supported (this build reads version {})", version, kernel_file_version));
+  f.name = rd.string(j, "", "name");
+  if (f.name.empty()) fail(origin, "name", "must not be empty");
+  if (const json* d = rd.optional_member(j, "description"); d != nullptr && d->is_string()) f.description = d->get<std::string>();
+
+  const json& dims = rd.member(j, "", "valid_dims");
+  if (!dims.is_array() || dims.empty()) fail(origin, "valid_dims", "must be a non-empty array of dimensions 1, 2, 3");
+  for (std::size_t i = 0; i < dims.size(); ++i) {
+    if (!dims[i].is_number_integer()) fail(origin, fmt::format("valid_dims[{}]", i), "must be an integer 1, 2 or 3");
+    const long long d = dims[i].get<long long>();
+    if (d < 1 || d > 3) fail(origin, fmt::format("valid_dims[{}]", i), fmt::format("unknown dimension {}; valid: 1, 2, 3", d));
+    f.valid_dims.push_back(static_cast<int>(d));
+  }
+
+  f.support_factor = rd.number(j, "", "support_factor");
+  if (!(f.support_factor > 0.0)) fail(origin, "support_factor", fmt::format("{} must be > 0", f.support_factor));
+
+  const json& design = rd.member(j, "", "design");
+  f.design_q = rd.number(design, "design", "q");
+  if (!(f.design_q > 0.0)) fail(origin, "design.q", fmt::format("{} must be > 0", f.design_q));
+  f.design_lattice = rd.string(design, "design", "lattice");
+  int lattice_dim = 0;
+  try {
+    lattice_dim = Lattice(parse_lattice(f.design_lattice)).dim();
+  } catch (const std::invalid_argument&) {
+    fail(origin, "design.lattice", fmt::format("unknown lattice '{}'; valid: line, square, hex, cubic", f.design_lattice));
+  }
+  if (std::find(f.valid_dims.begin(), f.valid_dims.end(), lattice_dim) == f.valid_dims.end())
+    fail(origin, "valid_dims", fmt::format("must include {}, the dimension of the design lattice '{}'", lattice_dim, f.design_lattice));
+  f.design_radius = rd.number(design, "design", "radius");
+  if (std::abs(f.design_radius - f.support_factor * f.design_q) > 1e-9 * std::max(1.0, f.design_radius))
+    fail(origin, "design.radius",
+         fmt::format("{} is not support_factor * q = {} (wrong support)", f.design_radius, f.support_factor * f.design_q));
+
+  const json& rep = rd.member(j, "", "representation");
+  const std::string type = rd.string(rep, "representation", "type");
+  if (type != "quintic_hermite")
+    fail(origin, "representation.type", fmt::format("'{}' is unknown; valid: quintic_hermite", type));
+  f.knots.t = rd.numbers(rep, "representation", "q");
+  f.knots.w = rd.numbers(rep, "representation", "w");
+  f.knots.dw = rd.numbers(rep, "representation", "dwdq");
+  f.knots.d2w = rd.numbers(rep, "representation", "d2wdq2");
+  const std::size_t n = f.knots.t.size();
+  if (n < 2) fail(origin, "representation.q", "needs at least 2 knots");
+  if (f.knots.w.size() != n || f.knots.dw.size() != n || f.knots.d2w.size() != n)
+    fail(origin, "representation", "q, w, dwdq and d2wdq2 must have the same length");
+  if (f.knots.t.front() != 0.0) fail(origin, "representation.q[0]", fmt::format("{} must be 0", f.knots.t.front()));
+  for (std::size_t i = 1; i < n; ++i)
+    if (!(f.knots.t[i] > f.knots.t[i - 1]))
+      fail(origin, fmt::format("representation.q[{}]", i), "knots must increase strictly");
+  if (std::abs(f.knots.t.back() - f.support_factor) > 1e-12 * f.support_factor)
+    fail(origin, "support_factor",
+         fmt::format("{} is not the last knot {} (wrong support)", f.support_factor, f.knots.t.back()));
+
+  const json& sig = rd.member(j, "", "sigma");
+  if (!sig.is_object()) fail(origin, "sigma", "must be an object {\"<dim>\": sigma_d}");
+  for (int d : f.valid_dims) {
+    const std::string key = std::to_string(d);
+    f.sigma[d] = rd.number(sig, "sigma", key.c_str());
+  }
+
+  const json& obj = rd.member(j, "", "objective");
+  f.objective.kind = rd.string(obj, "objective", "kind");
+  f.objective.criterion = rd.string(obj, "objective", "criterion");
+  f.objective.tol = rd.number(obj, "objective", "tol");
+  f.objective.form = rd.string(obj, "objective", "form");
+  f.objective.eta = rd.optional_number(obj, "objective", "eta");
+  f.objective.directions = static_cast<int>(rd.integer(obj, "objective", "directions"));
+  f.objective.robust_q = rd.optional_number(obj, "objective", "robust_q");
+  f.objective.consistency = rd.boolean(obj, "objective", "consistency");
+  f.objective.nonneg = rd.boolean(obj, "objective", "nonneg");
+  f.objective.max_symbol_norm = rd.optional_number(obj, "objective", "max_symbol_norm");
+
+  const json& ach = rd.member(j, "", "achieved");
+  f.achieved.criterion = rd.string(ach, "achieved", "criterion");
+  f.achieved.tol = rd.number(ach, "achieved", "tol");
+  f.achieved.form = rd.string(ach, "achieved", "form");
+  f.achieved.kstar_dx = rd.number(ach, "achieved", "kstar_dx");
+  f.achieved.ppw = rd.number(ach, "achieved", "ppw");
+  f.achieved.theta_deg = rd.number(ach, "achieved", "theta_deg");
+  f.achieved.elevation_deg = rd.number(ach, "achieved", "elevation_deg");
+  f.achieved.max_symbol_norm = rd.number(ach, "achieved", "max_symbol_norm");
+  f.achieved.neighbours = static_cast<int>(rd.integer(ach, "achieved", "neighbours"));
+  f.achieved.small_k_slope = rd.number(ach, "achieved", "small_k_slope");
+  f.achieved.robust_min_kstar_dx = rd.optional_number(ach, "achieved", "robust_min_kstar_dx");
+  if (rd.optional_member(ach, "robust_q_samples") != nullptr) {
+    f.achieved.robust_q_samples = rd.numbers(ach, "achieved", "robust_q_samples");
+    f.achieved.robust_kstar_dx = rd.numbers(ach, "achieved", "robust_kstar_dx");
+    if (f.achieved.robust_q_samples.size() != f.achieved.robust_kstar_dx.size())
+      fail(origin, "achieved.robust_kstar_dx", "must have one entry per robust_q_samples entry");
+  }
+
+  const json& prov = rd.member(j, "", "provenance");
+  f.provenance.command = rd.string(prov, "provenance", "command");
+  f.provenance.algorithm = rd.string(prov, "provenance", "algorithm");
+  const json& seed = rd.member(prov, "provenance", "seed");
+  if (!seed.is_number_unsigned() && !(seed.is_number_integer() && seed.get<long long>() >= 0))
+    fail(origin, "provenance.seed", "must be a non-negative integer");
+  f.provenance.seed = seed.get<std::uint64_t>();
+  f.provenance.tool = rd.string(prov, "provenance", "tool");
+  f.provenance.elapsed_s = rd.number(prov, "provenance", "elapsed_s");
+
+  // The shape's own checks (zero slope at 0, smooth decay at the support, positive integral).
+  std::shared_ptr<SplineKernelShape> shape;
+  try {
+    shape = std::make_shared<SplineKernelShape>(
+        SplineKernelInfo{f.name, "", f.valid_dims, f.design_q, f.design_lattice}, f.knots);
+  } catch (const std::invalid_argument& e) {
+    fail(origin, "representation", e.what());
+  }
+  // Normalisation: the stated sigma_d must make the integral of W exactly 1 (to 1e-10).
+  for (int d : f.valid_dims) {
+    const double integral = f.sigma[d] * sphere_measure(d) * shape->spline().radial_moment(d);
+    if (!(std::abs(integral - 1.0) <= normalisation_tol))
+      fail(origin, fmt::format("sigma.{}", d),
+           fmt::format("not normalised: the integral of W in {}D is {:.15g}, not 1 within {:g}", d, integral,
+                       normalisation_tol));
+  }
+  return f;
+}
+
+json numbers_json(const std::vector<double>& v) {
+  json a = json::array();
+  for (double x : v) a.push_back(x);
+  return a;
+}
+
+} // namespace
+
+KernelFile parse_kernel_file(const std::string& text, const std::string& origin) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(fmt::format("{}: (file): not valid JSON (NaN and Infinity are not JSON numbers): {}",
+                                         origin, e.what()));
+  }
+  if (!j.is_object()) fail(origin, "(top level)", "must be a JSON object");
+  return parse(j, origin);
+}
+
+KernelFile read_kernel_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: (file): cannot be opened for reading", path.string()));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_kernel_file(ss.str(), path.string());
+}
+
+std::string to_json(const KernelFile& f) {
+  json j;
+  j["format"] = kernel_file_format;
+  j["version"] = kernel_file_version;
+  j["name"] = f.name;
+  j["description"] = f.description;
+  j["valid_dims"] = f.valid_dims;
+  j["support_factor"] = f.support_factor;
+  j["design"] = {{"q", f.design_q}, {"lattice", f.design_lattice}, {"radius", f.design_radius}};
+  j["representation"] = {{"type", "quintic_hermite"},
+                         {"variable", "q = r/h; W(r, h) = sigma_d / h^d w(r/h)"},
+                         {"q", numbers_json(f.knots.t)},
+                         {"w", numbers_json(f.knots.w)},
+                         {"dwdq", numbers_json(f.knots.dw)},
+                         {"d2wdq2", numbers_json(f.knots.d2w)}};
+  json sig = json::object();
+  for (const auto& [d, s] : f.sigma) sig[std::to_string(d)] = s;
+  j["sigma"] = sig;
+  json o;
+  o["kind"] = f.objective.kind;
+  o["criterion"] = f.objective.criterion;
+  o["tol"] = f.objective.tol;
+  o["form"] = f.objective.form;
+  o["eta"] = f.objective.eta ? json(*f.objective.eta) : json(nullptr);
+  o["directions"] = f.objective.directions;
+  o["robust_q"] = f.objective.robust_q ? json(*f.objective.robust_q) : json(nullptr);
+  o["consistency"] = f.objective.consistency;
+  o["nonneg"] = f.objective.nonneg;
+  o["max_symbol_norm"] = f.objective.max_symbol_norm ? json(*f.objective.max_symbol_norm) : json(nullptr);
+  j["objective"] = o;
+  json a;
+  a["criterion"] = f.achieved.criterion;
+  a["tol"] = f.achieved.tol;
+  a["form"] = f.achieved.form;
+  a["kstar_dx"] = f.achieved.kstar_dx;
+  a["ppw"] = f.achieved.ppw;
+  a["theta_deg"] = f.achieved.theta_deg;
+  a["elevation_deg"] = f.achieved.elevation_deg;
+  a["max_symbol_norm"] = f.achieved.max_symbol_norm;
+  a["neighbours"] = f.achieved.neighbours;
+  a["small_k_slope"] = f.achieved.small_k_slope;
+  a["robust_min_kstar_dx"] = f.achieved.robust_min_kstar_dx ? json(*f.achieved.robust_min_kstar_dx) : json(nullptr);
+  if (!f.achieved.robust_q_samples.empty()) {
+    a["robust_q_samples"] = numbers_json(f.achieved.robust_q_samples);
+    a["robust_kstar_dx"] = numbers_json(f.achieved.robust_kstar_dx);
+  }
+  j["achieved"] = a;
+  j["provenance"] = {{"command", f.provenance.command},
+                     {"algorithm", f.provenance.algorithm},
+                     {"seed", f.provenance.seed},
+                     {"tool", f.provenance.tool},
+                     {"elapsed_s", f.provenance.elapsed_s}};
+  return j.dump(2) + "\n";
+}
+
+Kernel make_kernel(const KernelFile& f) {
+  std::string source = f.description.empty() ? "designed kernel file" : f.description;
+  if (!f.provenance.command.empty()) source += "; regenerate: " + f.provenance.command;
+  return make_spline_kernel(SplineKernelInfo{f.name, source, f.valid_dims, f.design_q, f.design_lattice}, f.knots);
+}
 
 Kernel load_kernel_file(const std::filesystem::path& path) {
-  throw std::runtime_error(path.string() + ": kernel files are not supported yet");
+  const KernelFile f = read_kernel_file(path);
+  try {
+    return make_kernel(f);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(fmt::format("{}: representation: {}", path.string(), e.what()));
+  }
 }
 
 } // namespace sphdrp
