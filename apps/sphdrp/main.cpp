@@ -22,6 +22,7 @@ void register_kstar(CLI::App& app);
 void register_sweep(CLI::App& app);
 void register_duct(CLI::App& app);
 void register_paper(CLI::App& app);
+void register_design(CLI::App& app);
 void register_stability(CLI::App& app);
 
 namespace {
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
   register_sweep(app);
   register_duct(app);
   register_paper(app);
+  register_design(app);
   register_stability(app);
 
   sphdrp::cli::set_command_line(argc, argv);

@@ -1,0 +1,104 @@
+#pragma once
+// Kernel design: DRP-style SPH kernels optimised with NLopt (issue 3; Tam & Webb 1993).
+//
+// On a lattice only dW/dr at the neighbour distances r_j < R enters the gradient weights
+//   w_j = V (-o_j / r_j) dW/dr(r_j)                       (dispersion/gradient_operator.hpp),
+// so the symbol Ghat(k) dx = sum_j w_j sin(k dx . o_j) (Eq. 20) is linear in the values
+//   D_j = dW/dr(r_j; h = q dx),  one per distinct distance r_j inside the support R = kappa q.
+// The design variables are those D_j (and, for a q-robust design, also D'_j = d2W/dr2(r_j),
+// which set how the weights move when h changes). The kernel between lattice distances is then
+// free; it is chosen as the quintic Hermite spline (kernels/spline_kernel.hpp) with knots at
+// 0, r_j/q, their midpoints and kappa that minimises int (w''')^2 dq subject to
+//   normalisation    S_d int w q^(d-1) dq = 1 (so sigma_d = 1 in the design dimension),
+//   smooth decay     w = w' = w'' = 0 at q = kappa,
+//   zero slope       w'(0) = 0,
+// a linear least-squares problem solved once (KKT system), so that every spline value is an
+// affine function of the design variables.
+//
+// Objectives (--objective):
+//   tam-webb  Tam & Webb's integrated error, averaged over the sampled directions e_k,
+//               E = mean_k int_0^eta |Ghat(x e_k) - x e_k|^2 dx   (vector error: the acoustic
+//             form's |Ghat| - x and its direction error together), quadratic in D; solved
+//             exactly (KKT with the consistency constraint), eta given or swept to the eta
+//             whose solution has the largest measured k*dx.
+//   minimax   min over D of max_k E_k (epigraph form, NLopt).
+//   kstar     the largest k*dx under the criterion, by the smooth surrogate
+//               max X  subject to  |c(X u_i, e_k, q_l)| <= tol (1 - margin)  for all samples,
+//             c the criterion value (abs: kbar - x, phase: kbar/x - 1) on a grid u_i in (0, 1],
+//             over the sampled directions e_k and, with --robust-q, the q samples q_l of the band.
+//             Starts from the swept tam-webb solution; multi-start with seeded perturbations.
+// Constraints: normalisation, smooth decay and zero slope at 0 (built into the spline);
+// consistency (small-k slope exactly 1 at the design q: the first moment sum_j o_jx w_jx = 1);
+// optional w >= 0 (sampled); optional max |Ghat| dx <= L (sampled Brillouin zone).
+// Every result is measured by the core library (deviating_point, deviating_point_all_directions
+// in the acoustic form for 2D/3D, max_symbol_norm) on the Kernel built from the file data.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "sphdrp/dispersion/deviating_point.hpp"
+#include "sphdrp/kernels/kernel.hpp"
+#include "sphdrp/kernels/kernel_file.hpp"
+#include "sphdrp/lattice/lattice.hpp"
+
+namespace sphdrp::design {
+
+enum class ObjectiveKind { tam_webb, minimax, kstar };
+[[nodiscard]] ObjectiveKind parse_objective(const std::string& name); ///< "--objective: ..."
+[[nodiscard]] std::string to_string(ObjectiveKind k);
+
+/// NLopt algorithms offered (local; the multi-start supplies the global stage).
+enum class Algorithm { slsqp, cobyla };
+[[nodiscard]] Algorithm parse_algorithm(const std::string& name); ///< "--algorithm: ..."
+[[nodiscard]] std::string to_string(Algorithm a);                 ///< "LD_SLSQP", "LN_COBYLA"
+
+struct DesignRequest {
+  LatticeKind lattice = LatticeKind::line;
+  double radius = 3.1;            ///< support radius R = kappa q, units of dx
+  std::optional<double> q;        ///< design q = h/dx; default R/2 (kappa = 2)
+  int directions = 0;             ///< azimuths sampled over the symmetry sector; 0: default
+  ObjectiveKind objective = ObjectiveKind::kstar;
+  std::optional<double> eta;      ///< tam-webb/minimax: upper end; empty: swept
+  Criterion criterion = Criterion::abs;
+  double tol = 0.005;
+  SymbolForm form = SymbolForm::acoustic; ///< form of the criterion (1D: both coincide)
+  std::optional<double> robust_q; ///< DELTA in (0, 0.2]
+  bool consistency = true;
+  bool nonneg = false;
+  std::optional<double> max_symbol_norm; ///< impose max |Ghat| dx <= this
+  Algorithm algorithm = Algorithm::slsqp;
+  int starts = 4;                 ///< multi-start count (kstar, minimax)
+  std::uint64_t seed = 1;
+  int max_evaluations = 3000;     ///< per local run
+  std::string name;               ///< kernel name; default derived from the request
+  std::string command;            ///< provenance: the command line
+  /// Progress lines (stderr in the CLI); may be empty.
+  std::function<void(const std::string&)> progress;
+};
+
+/// Throws std::invalid_argument naming the option for an invalid request.
+void validate(const DesignRequest& r);
+
+struct DesignResult {
+  KernelFile file;       ///< everything written to --out
+  Kernel kernel;         ///< the kernel the file describes
+  std::string status;    ///< optimiser status of the best run
+  int evaluations = 0;   ///< objective evaluations over all runs
+};
+
+/// Runs the design. Throws std::invalid_argument for a bad request and std::runtime_error
+/// ("design: ...") when the optimiser ends infeasible (the message carries NLopt's status
+/// and the largest constraint violation).
+[[nodiscard]] DesignResult design_kernel(const DesignRequest& request);
+
+/// Measures a kernel the way design results are reported: k*dx (minimum over directions in
+/// 2D/3D), PPW, largest |Ghat| dx, neighbours, small-k slope at q on `lattice`.
+[[nodiscard]] KernelAchieved measure(const Kernel& kernel, double q, const Lattice& lattice, Criterion criterion,
+                                     double tol, SymbolForm form);
+
+/// k*dx at q_l = q (1 + DELTA (2 l / (n - 1) - 1)), l = 0..n-1 (the band's samples).
+[[nodiscard]] std::vector<double> robust_q_samples(double q, double delta, int n = 9);
+
+} // namespace sphdrp::design
