@@ -32,6 +32,7 @@ struct DuctOptions {
   std::string op = "assembled";
   std::vector<std::string> probes;
   double t_end = 0.0;
+  bool pml_reference = false;
   std::vector<std::pair<std::string, CLI::Option*>> given; // option name -> CLI11 option
 };
 
@@ -114,7 +115,12 @@ void run_duct(DuctOptions& o) {
   }
   ac::RunResult result = ac::run(solver, cb);
   result.setup_s = setup_s;
-  const ac::DuctAnalysis analysis = ac::analyse(solver, result);
+  ac::DuctAnalysis analysis = ac::analyse(solver, result);
+  if (o.pml_reference) {
+    analysis.reference = ac::reference_reflection(c, result);
+    say(fmt::format("duct: reflection against a {:.4g} m reference duct: {:.3g} of A",
+                    analysis.reference->reference_length, analysis.reference->reflection));
+  }
   for (std::size_t i = 0; i < result.probes.size(); ++i)
     files.emplace_back(fmt::format("probe_{}.csv", i), ac::probe_csv(result, analysis, i));
   if (!analysis.dispersion.empty()) files.emplace_back("dispersion_measured.csv", ac::dispersion_csv(analysis, c.dx));
@@ -171,5 +177,8 @@ void register_duct(CLI::App& app) {
   add("allow-unstable", sub->add_flag("--allow-unstable", c.allow_unstable, "run even above the stability limit"));
   add("rho0", sub->add_option("--rho0", c.rho0, "air density (kg/m^3)")->check(sphdrp::cli::positive())->capture_default_str());
   add("c0", sub->add_option("--c0", c.c0, "sound speed (m/s)")->check(sphdrp::cli::positive())->capture_default_str());
+  sub->add_flag("--pml-reference", o->pml_reference,
+                "also run a duct long enough that nothing returns before t_end and write pml_reflection_reference "
+                "= max |p - p_ref| / A");
   sub->callback([o] { run_duct(*o); });
 }

@@ -198,6 +198,10 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
   j["probes"] = probes;
   j["pml_reflection"] = a.pml_reflection;
   j["pml_return_recorded"] = a.pml_return_recorded;
+  if (a.reference) {
+    j["pml_reflection_reference"] = a.reference->reflection;
+    j["pml_reference_length_m"] = a.reference->reference_length;
+  }
   if (!a.dispersion.empty()) j["dispersion_probe_distance"] = a.dispersion_distance;
   j["files"] = files;
   return j.dump(2) + "\n";

@@ -17,6 +17,7 @@
 // while the incident pulse passes; `pml_return_recorded` says whether t_end is long enough for
 // a reflection from the PML to have reached the probe.
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +45,8 @@ struct DuctAnalysis {
   bool pml_return_recorded = false;
   std::vector<DispersionSample> dispersion; ///< empty unless two probes at distinct x
   double dispersion_distance = 0.0;
+  /// Filled by the caller from reference_reflection() (sphdrp duct --pml-reference).
+  std::optional<ReferenceReflection> reference;
 };
 
 [[nodiscard]] DuctAnalysis analyse(const DuctSolver& solver, const RunResult& run);

@@ -309,4 +309,30 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
   return r;
 }
 
+ReferenceReflection reference_reflection(const DuctConfig& config, const RunResult& result) {
+  DuctConfig ref = config;
+  const auto probes = config.effective_probes();
+  double x_max = 0.0;
+  for (const auto& p : probes) x_max = std::max(x_max, p.x);
+  // The rigid end's echo reaches x at t0 + (2 L - x)/c0 at its peak and t0 earlier at 1.6e-9 A:
+  // 2 L - x_max > c0 t_end keeps it out of the record; add a margin of 10 dx.
+  const double t_end = config.effective_t_end();
+  ref.length = std::max(config.length, 0.5 * (config.c0 * t_end + x_max) + 10.0 * config.dx);
+  ref.pml_layers = 0;
+  ref.vtk_every = 0;
+  ref.probes = probes;
+  ref.t_end = t_end;
+  DuctSolver solver(ref);
+  const RunResult r = run(solver);
+  ReferenceReflection out;
+  out.reference_length = solver.scene().duct_length();
+  for (std::size_t i = 0; i < r.probes.size() && i < result.probes.size(); ++i) {
+    const auto& a = result.probes[i].p;
+    const auto& b = r.probes[i].p;
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+      out.reflection = std::max(out.reflection, std::abs(a[k] - b[k]) / config.amplitude);
+  }
+  return out;
+}
+
 } // namespace sphdrp::acoustics

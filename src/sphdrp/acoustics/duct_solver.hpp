@@ -139,4 +139,13 @@ struct RunCallbacks {
 /// The leapfrog's u at t_n is the mean of u^{n-1/2} and u^{n+1/2}.
 [[nodiscard]] RunResult run(DuctSolver& solver, const RunCallbacks& callbacks = {});
 
+/// The outlet's reflection measured against a reference run: the same scene and probes in a
+/// duct long enough (rigid end, no PML) that nothing returns to any probe before t_end.
+struct ReferenceReflection {
+  double reflection = 0.0;       ///< max over probes and t of |p - p_ref| / A
+  double reference_length = 0.0; ///< m
+};
+/// Runs the reference duct for `config` and compares it with `result` (a run of `config`).
+[[nodiscard]] ReferenceReflection reference_reflection(const DuctConfig& config, const RunResult& result);
+
 } // namespace sphdrp::acoustics
