@@ -12,10 +12,12 @@ add_executable(sphdrp
   cmd_paper.cpp
   cmd_design.cpp
   cmd_stability.cpp
+  cmd_plan.cpp
 )
 find_package(CLI11 QUIET CONFIG) # Debian's libcli11-dev is header-only; the config is optional
 target_link_libraries(sphdrp PRIVATE sphdrp::api sphdrp::core fmt::fmt sphdrp_warnings)
 target_link_libraries(sphdrp PRIVATE sphdrp::acoustics) # sphdrp duct
+target_link_libraries(sphdrp PRIVATE sphdrp::plan) # sphdrp plan
 target_link_libraries(sphdrp PRIVATE sphdrp::design) # sphdrp design
 if(TARGET CLI11::CLI11)
   target_link_libraries(sphdrp PRIVATE CLI11::CLI11)

@@ -24,6 +24,7 @@ void register_duct(CLI::App& app);
 void register_paper(CLI::App& app);
 void register_design(CLI::App& app);
 void register_stability(CLI::App& app);
+void register_plan(CLI::App& app);
 
 namespace {
 
@@ -78,6 +79,7 @@ int main(int argc, char** argv) {
   register_paper(app);
   register_design(app);
   register_stability(app);
+  register_plan(app);
 
   sphdrp::cli::set_command_line(argc, argv);
   const std::string where = subcommand_path(app, argc, argv);

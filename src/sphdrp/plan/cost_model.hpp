@@ -1,0 +1,39 @@
+#pragma once
+// Predicted wall time of an SPH acoustics run (issue 6, item 2).
+//
+//   wall = N_particles * N_steps * stages * (t_particle + t_pair * neighbours)
+//   N_particles = domain measure / dx^d,  N_steps = ceil(time_span / dt),
+//   stages = stages_per_step(integrator) (leapfrog 1, rk4 4; each stage is one pressure
+//   gradient and one velocity divergence over every particle's neighbours).
+// t_particle (per particle and stage: state updates) and t_pair (per neighbour pair and
+// stage: the two operator products) are calibrated on this machine by timing the duct solver
+// (sphdrp::acoustics::DuctSolver, one thread, assembled operators) at two q values and solving
+// the two equations (calibrate_cost_model). The defaults are such a calibration, measured
+// on 2026-12-12 on the team's 2-core build machine (single thread, 18600 particles,
+// `sphdrp duct --dx 0.01 --q 1.02|3.02 --threads 1`): 69 ns and 584 ns per particle-step at
+// 12 and 112 neighbours, so t_pair = 5.2 ns, t_particle = 7 ns. The machine was shared and
+// loaded while measuring: expect +-30 %.
+
+#include <string>
+
+#include "sphdrp/dispersion/time_integrator.hpp"
+
+namespace sphdrp::plan {
+
+struct CostModel {
+  double t_particle = 7.0e-9; ///< s per particle and stage
+  double t_pair = 5.2e-9;     ///< s per neighbour pair and stage
+  std::string provenance = "default constants (cost_model.hpp): duct solver, 1 thread, measured 2026-12-12";
+
+  /// Seconds per particle-step for `neighbours` neighbours and `integrator`.
+  [[nodiscard]] double seconds_per_particle_step(int neighbours, Integrator integrator) const;
+  /// Predicted wall time (s) of particles x steps.
+  [[nodiscard]] double wall_time(double particles, double steps, int neighbours, Integrator integrator) const;
+};
+
+/// Times the duct solver (one thread, leapfrog, a 2D square lattice of about `particles`
+/// particles) for `steps` steps with the cubic spline at q = 1.02 and q = 3.02, and fits
+/// t_particle and t_pair (least squares through the two points, both clamped to >= 0).
+[[nodiscard]] CostModel calibrate_cost_model(int particles = 20000, int steps = 200);
+
+} // namespace sphdrp::plan

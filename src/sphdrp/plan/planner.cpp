@@ -1,0 +1,380 @@
+#include "sphdrp/plan/planner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+
+namespace sphdrp::plan {
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+void require(bool ok, const std::string& option, double value, const std::string& range) {
+  if (!ok) throw std::invalid_argument(fmt::format("{}: {} must be {}", option, value, range));
+}
+
+std::vector<double> default_q_grid(const Kernel& k) {
+  std::vector<double> q;
+  for (int i = 0; i <= 38; ++i) {
+    const double v = 0.6 + 0.05 * i;
+    if (v * k.support_factor() > 1.0 + 1e-9) q.push_back(v);
+  }
+  return q;
+}
+
+// Geometric samples x_0 < ... < x_{n-1} = pi starting at x_min.
+std::vector<double> geometric(double x_min, double x_max, int n) {
+  std::vector<double> x(static_cast<std::size_t>(n));
+  const double r = std::log(x_max / x_min) / (n - 1);
+  for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = x_min * std::exp(r * i);
+  x.back() = x_max;
+  return x;
+}
+
+// One operator of the enumeration.
+struct Operator {
+  std::size_t choice = 0;
+  double q = 0.0;
+  int neighbours = 0;
+  double slope = 1.0;
+  std::vector<StabilityLimit> limits;
+  std::optional<ModifiedWavenumber> mw;
+  bool ok = false;
+};
+
+// One (operator, integrator, CFL) combination with its error curve on the x grid.
+struct Combo {
+  std::size_t op = 0;
+  Integrator integrator = Integrator::leapfrog;
+  double cfl = 0.0, fraction = 0.0, limit = 0.0;
+  std::vector<double> error; ///< E at X = x_j
+};
+
+int dim_of(LatticeKind k) { return Lattice(k).dim(); }
+
+} // namespace
+
+void Problem::validate() const {
+  require(std::isfinite(fmax) && fmax > 0, "--fmax", fmax, "finite and > 0 (Hz)");
+  require(std::isfinite(c0) && c0 > 0, "--c0", c0, "finite and > 0 (m/s)");
+  require(std::isfinite(distance) && distance > 0, "--distance", distance, "finite and > 0 (m)");
+  require(std::isfinite(max_phase_error) && max_phase_error > 0, "--max-phase-error", max_phase_error,
+          "finite and > 0 (rad)");
+  require(std::isfinite(length) && length >= 0, "--length", length, "finite and >= 0 (m; 0: the distance)");
+  require(std::isfinite(width) && width > 0, "--width", width, "finite and > 0 (m)");
+  require(std::isfinite(depth) && depth > 0, "--depth", depth, "finite and > 0 (m)");
+  require(std::isfinite(time_span) && time_span >= 0, "--time-span", time_span,
+          "finite and >= 0 (s; 0: distance / c0)");
+}
+
+double Problem::k_max() const { return 2.0 * pi * fmax / c0; }
+
+double Problem::domain_measure() const {
+  const double l = length > 0 ? length : distance;
+  switch (dim_of(lattice)) {
+    case 1: return l;
+    case 2: return l * width;
+    default: return l * width * depth;
+  }
+}
+
+double Problem::effective_time_span() const { return time_span > 0 ? time_span : distance / c0; }
+
+std::string KernelChoice::label() const {
+  const std::string base = builtin ? name : kernel.name();
+  return correction == Correction::none ? base : base + "+first-moment";
+}
+
+std::vector<KernelChoice> builtin_choices() {
+  std::vector<KernelChoice> out;
+  for (const char* name : {"cubic", "quintic", "wendland_c2"}) {
+    auto more = choices_for(name);
+    out.insert(out.end(), more.begin(), more.end());
+  }
+  return out;
+}
+
+std::vector<KernelChoice> choices_for(const std::string& name) {
+  std::vector<KernelChoice> out;
+  const auto names = builtin_kernel_names();
+  const bool builtin = std::find(names.begin(), names.end(), name) != names.end();
+  const Kernel k = builtin ? builtin_kernel(name) : resolve_kernel(name);
+  std::vector<double> qs = default_q_grid(k);
+  if (!builtin && k.design_q()) qs = {*k.design_q()};
+  for (Correction c : {Correction::none, Correction::first_moment}) out.push_back({name, k, c, builtin, qs});
+  return out;
+}
+
+double predicted_phase_error(const ModifiedWavenumber& mw, Integrator integrator, double cfl, double kdx_max,
+                             double distance_times_kmax, int samples) {
+  if (!(kdx_max > 0.0) || kdx_max > pi + 1e-12)
+    throw std::invalid_argument(fmt::format("kdx_max: {} must be in (0, pi]", kdx_max));
+  const std::vector<double> x = geometric(std::min(1e-3, kdx_max / 10), kdx_max, std::max(samples, 8));
+  double worst = 0.0;
+  for (double xi : x) {
+    const FullyDiscretePoint p = fully_discrete_point(mw, integrator, cfl, xi);
+    worst = std::max(worst, xi * std::abs(p.phase_velocity - 1.0));
+  }
+  return distance_times_kmax * worst / kdx_max;
+}
+
+Setting evaluate_setting(const Problem& pr, const KernelChoice& choice, double q, Integrator integrator, double cfl,
+                         double dx, const CostModel& cost) {
+  pr.validate();
+  const Lattice lattice(pr.lattice);
+  const GradientOperator op = with_correction(sph_gradient(choice.kernel, q, lattice), choice.correction);
+  const StabilityReport rep = stability_report(op, lattice);
+  const ModifiedWavenumber mw(op, pr.direction, SymbolForm::acoustic);
+  Setting s;
+  s.kernel = choice.label();
+  s.kernel_source = choice.name;
+  s.correction = choice.correction;
+  s.builtin = choice.builtin;
+  s.q = q;
+  s.integrator = integrator;
+  s.cfl = cfl;
+  s.cfl_limit = stability_limit_cfl(integrator, rep.symbol.value);
+  s.cfl_fraction = cfl / s.cfl_limit;
+  s.dx = dx;
+  s.dt = cfl * dx / pr.c0;
+  s.kdx_max = pr.k_max() * dx;
+  s.ppw = 2 * pi / s.kdx_max;
+  s.neighbours = static_cast<int>(op.offsets.size());
+  s.particles = pr.domain_measure() / std::pow(dx, lattice.dim());
+  s.steps = std::ceil(pr.effective_time_span() / s.dt);
+  s.small_k_slope = mw.small_k_slope();
+  s.predicted_error = s.kdx_max <= pi ? predicted_phase_error(mw, integrator, cfl, s.kdx_max, pr.k_max() * pr.distance)
+                                      : std::numeric_limits<double>::infinity();
+  s.predicted_wall_s = cost.wall_time(s.particles, s.steps, s.neighbours, integrator);
+  return s;
+}
+
+PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
+  pr.validate();
+  require(std::isfinite(opt.kdx_min) && opt.kdx_min > 0 && opt.kdx_min < pi, "--kdx-min", opt.kdx_min,
+          "in (0, pi)");
+  for (double f : opt.cfl_fractions)
+    require(std::isfinite(f) && f > 0 && f <= 1, "--cfl-fractions", f, "in (0, 1]");
+  if (opt.integrators.empty()) throw std::invalid_argument("--integrators: at least one integrator");
+  const std::vector<KernelChoice> choices = opt.kernels.empty() ? builtin_choices() : opt.kernels;
+  const Lattice lattice(pr.lattice);
+  const double dk = pr.k_max() * pr.distance; // D k_max (rad per unit relative speed error)
+
+  // Operators, built in parallel (the symbol maximum dominates).
+  std::vector<Operator> ops;
+  for (std::size_t c = 0; c < choices.size(); ++c)
+    for (double q : choices[c].q_values) ops.push_back({c, q, 0, 1.0, {}, std::nullopt, false});
+  const std::vector<double> x = geometric(opt.kdx_min / 10, pi, opt.samples);
+  std::vector<std::vector<Combo>> combos(ops.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < ops.size(); i = next++) {
+      Operator& o = ops[i];
+      const KernelChoice& ch = choices[o.choice];
+      try {
+        const GradientOperator op = with_correction(sph_gradient(ch.kernel, o.q, lattice), ch.correction);
+        const StabilityReport rep = stability_report(op, lattice);
+        o.mw.emplace(op, pr.direction, SymbolForm::acoustic);
+        o.limits = rep.limits;
+        o.neighbours = static_cast<int>(op.offsets.size());
+        o.slope = o.mw->small_k_slope();
+        o.ok = true;
+      } catch (const std::exception&) {
+        continue; // no neighbour in the support, or a singular first moment: not a candidate
+      }
+      for (Integrator integ : opt.integrators) {
+        double limit = 0.0;
+        for (const auto& l : o.limits)
+          if (l.integrator == integ) limit = l.cfl_max;
+        for (double f : opt.cfl_fractions) {
+          Combo cb{i, integ, f * limit, f, limit, {}};
+          cb.error.resize(x.size());
+          double running = 0.0;
+          for (std::size_t j = 0; j < x.size(); ++j) {
+            const FullyDiscretePoint p = fully_discrete_point(*o.mw, integ, cb.cfl, x[j]);
+            running = std::max(running, x[j] * std::abs(p.phase_velocity - 1.0));
+            cb.error[j] = dk * running / x[j];
+          }
+          combos[i].push_back(std::move(cb));
+        }
+      }
+    }
+  };
+  unsigned nt = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  nt = std::min<unsigned>(nt, static_cast<unsigned>(std::max<std::size_t>(1, ops.size())));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < nt; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+
+  PlanResult res;
+  res.problem = pr;
+  res.cost_provenance = opt.cost.provenance;
+  const double measure = pr.domain_measure(), span = pr.effective_time_span();
+  const int dim = lattice.dim();
+  auto make = [&](const Combo& cb, double X, double err) {
+    const Operator& o = ops[cb.op];
+    const KernelChoice& ch = choices[o.choice];
+    Setting s;
+    s.kernel = ch.label();
+    s.kernel_source = ch.name;
+    s.correction = ch.correction;
+    s.builtin = ch.builtin;
+    s.q = o.q;
+    s.integrator = cb.integrator;
+    s.cfl = cb.cfl;
+    s.cfl_fraction = cb.fraction;
+    s.cfl_limit = cb.limit;
+    s.kdx_max = X;
+    s.dx = X / pr.k_max();
+    s.dt = cb.cfl * s.dx / pr.c0;
+    s.ppw = 2 * pi / X;
+    s.neighbours = o.neighbours;
+    s.particles = measure / std::pow(s.dx, dim);
+    s.steps = std::ceil(span / s.dt);
+    s.small_k_slope = o.slope;
+    s.predicted_error = err;
+    s.predicted_wall_s = opt.cost.wall_time(s.particles, s.steps, s.neighbours, cb.integrator);
+    return s;
+  };
+
+  // Pool of (wall, error) over every combination and grid X >= kdx_min; Pareto front.
+  struct Point { double wall, err; const Combo* cb; std::size_t j; };
+  std::vector<Point> pts;
+  double best_err = std::numeric_limits<double>::infinity();
+  const Combo* best_err_cb = nullptr;
+  for (const auto& list : combos)
+    for (const Combo& cb : list) {
+      res.combinations++;
+      for (std::size_t j = 0; j < x.size(); ++j) {
+        if (x[j] < opt.kdx_min * (1 - 1e-12)) continue;
+        const Setting s = make(cb, x[j], cb.error[j]);
+        pts.push_back({s.predicted_wall_s, cb.error[j], &cb, j});
+        if (cb.error[j] < best_err) {
+          best_err = cb.error[j];
+          best_err_cb = &cb;
+        }
+      }
+    }
+  std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) {
+    return a.wall != b.wall ? a.wall < b.wall : a.err < b.err;
+  });
+  double front_err = std::numeric_limits<double>::infinity();
+  // Errors beyond a full cycle (2 pi rad) carry no information: they are left off the front.
+  for (const Point& p : pts)
+    if (p.err <= 2 * pi && p.err < front_err * (1 - 1e-12)) {
+      front_err = p.err;
+      res.front.push_back(make(*p.cb, x[p.j], p.err));
+    }
+  // Keep the front readable: at most ~60 points, thinned evenly in log(wall), always keeping
+  // the points around E_max.
+  if (res.front.size() > 60) {
+    std::vector<Setting> thin;
+    const std::size_t n = res.front.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool near_e = res.front[i].predicted_error <= 3 * pr.max_phase_error &&
+                          res.front[i].predicted_error >= pr.max_phase_error / 3;
+      if (near_e || i % ((n + 59) / 60) == 0 || i + 1 == n) thin.push_back(res.front[i]);
+    }
+    res.front = std::move(thin);
+  }
+
+  // Cheapest feasible setting per combination: the largest grid X meeting E_max, then
+  // bisection between it and the next grid point.
+  auto cheapest = [&](bool builtin_only) -> std::optional<Setting> {
+    std::optional<Setting> best;
+    for (const auto& list : combos)
+      for (const Combo& cb : list) {
+        const Operator& o = ops[cb.op];
+        if (builtin_only && !choices[o.choice].builtin) continue;
+        std::optional<std::size_t> jbest;
+        for (std::size_t j = 0; j < x.size(); ++j)
+          if (x[j] >= opt.kdx_min * (1 - 1e-12) && cb.error[j] <= pr.max_phase_error) jbest = j;
+        if (!jbest) continue;
+        Setting s = make(cb, x[*jbest], cb.error[*jbest]);
+        if (best && s.predicted_wall_s > 2.0 * best->predicted_wall_s) continue; // cannot win after refining
+        if (*jbest + 1 < x.size()) {
+          double lo = x[*jbest], hi = x[*jbest + 1], elo = cb.error[*jbest];
+          for (int it = 0; it < 12; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            const double e = predicted_phase_error(*o.mw, cb.integrator, cb.cfl, mid, dk, opt.samples);
+            if (e <= pr.max_phase_error) {
+              lo = mid;
+              elo = e;
+            } else {
+              hi = mid;
+            }
+          }
+          s = make(cb, lo, elo);
+        }
+        if (!best || s.predicted_wall_s < best->predicted_wall_s) best = s;
+      }
+    return best;
+  };
+  res.recommendation = cheapest(false);
+  res.best_builtin = cheapest(true);
+
+  // Why kernel choices fail: the smallest floor D k_max |s - 1| over their q values.
+  for (std::size_t c = 0; c < choices.size(); ++c) {
+    bool feasible = false;
+    double floor = std::numeric_limits<double>::infinity(), floor_q = 0.0;
+    for (std::size_t i = 0; i < ops.size(); ++i) {
+      if (ops[i].choice != c || !ops[i].ok) continue;
+      const double f = dk * std::abs(ops[i].slope - 1.0);
+      if (f < floor) {
+        floor = f;
+        floor_q = ops[i].q;
+      }
+      for (const Combo& cb : combos[i])
+        for (std::size_t j = 0; j < x.size(); ++j)
+          if (x[j] >= opt.kdx_min * (1 - 1e-12) && cb.error[j] <= pr.max_phase_error) feasible = true;
+    }
+    if (feasible) continue;
+    Infeasible inf{choices[c].label(), floor_q, floor, ""};
+    if (floor > pr.max_phase_error)
+      inf.reason = fmt::format(
+          "small-k speed error |s - 1| = {:.3g} at best (q = {}): the phase error tends to D k_max |s - 1| = {:.3g} rad "
+          "> E = {} as dx -> 0, so refining dx at fixed q cannot meet E",
+          floor / dk, floor_q, floor, pr.max_phase_error);
+    else
+      inf.reason = fmt::format("would need k_max dx below {} (more than {:.0f} points per wavelength)", opt.kdx_min,
+                               2 * pi / opt.kdx_min);
+    res.infeasible.push_back(inf);
+  }
+
+  if (!res.recommendation) {
+    std::string why;
+    for (const auto& inf : res.infeasible) why += fmt::format("; {}: {}", inf.kernel, inf.reason);
+    std::string where = "no setting";
+    if (best_err_cb) {
+      const Operator& o = ops[best_err_cb->op];
+      where = fmt::format("{} q {} {}", choices[o.choice].label(), o.q, to_string(best_err_cb->integrator));
+    }
+    throw std::invalid_argument(fmt::format(
+        "--max-phase-error: {} rad is below what any enumerated setting reaches (k_max dx >= {}): the smallest "
+        "predicted error is {:.3g} rad ({}){}",
+        pr.max_phase_error, opt.kdx_min, best_err, where, why));
+  }
+  if (!res.best_builtin) {
+    res.builtin_reason = "no built-in kernel setting meets E";
+    for (const auto& inf : res.infeasible)
+      if (std::none_of(choices.begin(), choices.end(),
+                       [&](const KernelChoice& ch) { return ch.label() == inf.kernel && !ch.builtin; }))
+        res.builtin_reason += fmt::format("; {}: {}", inf.kernel, inf.reason);
+    bool any_builtin = false;
+    for (const auto& ch : choices) any_builtin = any_builtin || ch.builtin;
+    if (!any_builtin) res.builtin_reason = "no built-in kernel was enumerated (--kernels)";
+  } else {
+    res.speedup_vs_builtin = res.best_builtin->predicted_wall_s / res.recommendation->predicted_wall_s;
+  }
+  return res;
+}
+
+} // namespace sphdrp::plan

@@ -1,0 +1,135 @@
+#pragma once
+// The resolution planner (issue 6, item 3): the cheapest kernel, q, dx, dt and integrator that
+// keep the phase error under a bound the user names, and the Pareto front of predicted error
+// against predicted wall time.
+//
+// Error model (fully_discrete.hpp). A wave of wavenumber k travelling a distance D picks up
+// the phase error Phi(k) = D k (c_num(k dx)/c0 - 1), c_num the fully discrete phase speed
+// (SPH symbol along `direction` times the integrator's phase, at CFL C). The planner bounds the
+// worst case over the band 0 < k <= k_max = 2 pi f_max / c0:
+//   E(dx) = max_{0 < x <= X} D k_max (x/X) |c_num(x)/c0 - 1|,   X = k_max dx,
+// sampled on a geometric grid of x. As dx -> 0 at fixed q, E tends to D k_max |s - 1| with
+// s = lim kbar/k, the operator's small-k slope (its discrete first moment): an uncorrected
+// kernel with s != 1 (the cubic spline at q = 1.02 on the square lattice, s = 1.011) can never
+// reach an E below that floor by refining dx, and the planner says so instead of recommending it.
+//
+// Cost model (cost_model.hpp): particles = measure / dx^d, steps = ceil(T / dt),
+// dt = C dx / c0, C a fraction of the exact stability limit (stability_report).
+//
+// Enumeration: every kernel choice (built-in kernels with and without the first-moment
+// correction; designed kernels from files at their design q) x q x integrator x CFL fraction;
+// for each, X from kdx_min to pi. The recommendation is the cheapest setting with E <= E_max:
+// for each combination the largest X that meets it (the sampled E, then bisection on X).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sphdrp/dispersion/fully_discrete.hpp"
+#include "sphdrp/kernels/kernel.hpp"
+#include "sphdrp/plan/cost_model.hpp"
+
+namespace sphdrp::plan {
+
+/// The physical problem.
+struct Problem {
+  double fmax = 0.0;            ///< highest frequency of interest (Hz)
+  double c0 = 340.0;            ///< sound speed (m/s)
+  double distance = 0.0;        ///< propagation distance (m)
+  double max_phase_error = 0.1; ///< E_max (rad)
+  LatticeKind lattice = LatticeKind::square;
+  double length = 0.0;          ///< domain extent along the propagation (m); 0: distance
+  double width = 0.3;           ///< domain extent across (m; 2D and 3D)
+  double depth = 0.3;           ///< third extent (m; 3D)
+  double time_span = 0.0;       ///< simulated time (s); 0: distance / c0
+  Vec3 direction{1.0, 0.0, 0.0};
+
+  /// Validates every value; throws std::invalid_argument naming the option ("--fmax: ...").
+  void validate() const;
+  [[nodiscard]] double k_max() const;          ///< 2 pi fmax / c0
+  [[nodiscard]] double domain_measure() const; ///< length (x width (x depth))
+  [[nodiscard]] double effective_time_span() const;
+};
+
+/// One kernel option of the enumeration.
+struct KernelChoice {
+  std::string name;     ///< built-in name or kernel file path, as given
+  Kernel kernel;
+  Correction correction = Correction::none;
+  bool builtin = true;
+  std::vector<double> q_values;
+  [[nodiscard]] std::string label() const; ///< "cubic", "cubic+first-moment", the file kernel's name
+};
+
+/// The built-in choices: cubic, quintic, wendland_c2, each without and with the first-moment
+/// correction, on the q grid 0.6, 0.65, ..., 2.5 (q <= 1/kappa skipped).
+[[nodiscard]] std::vector<KernelChoice> builtin_choices();
+/// A kernel given by name or file: a file kernel (design_q() set) at its design q, both
+/// corrections; a built-in name as in builtin_choices.
+[[nodiscard]] std::vector<KernelChoice> choices_for(const std::string& name_or_path);
+
+struct PlanOptions {
+  std::vector<KernelChoice> kernels;  ///< empty: builtin_choices()
+  std::vector<Integrator> integrators{Integrator::leapfrog, Integrator::rk4};
+  std::vector<double> cfl_fractions{0.1, 0.2, 0.3, 0.5, 0.7, 0.9};
+  double kdx_min = 0.01; ///< smallest k_max dx enumerated (628 points per wavelength)
+  int samples = 160;     ///< geometric x samples between kdx_min / 10 and pi
+  CostModel cost;
+  unsigned threads = 0;  ///< 0: hardware concurrency
+};
+
+/// A fully specified run and its predictions.
+struct Setting {
+  std::string kernel;      ///< label
+  std::string kernel_source; ///< built-in name or file path
+  Correction correction = Correction::none;
+  bool builtin = true;
+  double q = 0.0;
+  Integrator integrator = Integrator::leapfrog;
+  double cfl = 0.0;          ///< c0 dt / dx
+  double cfl_fraction = 0.0; ///< of the exact limit
+  double cfl_limit = 0.0;
+  double dx = 0.0, dt = 0.0;
+  double kdx_max = 0.0;      ///< k_max dx
+  double ppw = 0.0;          ///< 2 pi / kdx_max at f_max
+  int neighbours = 0;
+  double particles = 0.0, steps = 0.0;
+  double small_k_slope = 1.0;
+  double predicted_error = 0.0;  ///< E(dx), rad
+  double predicted_wall_s = 0.0;
+};
+
+/// A kernel choice at some q that cannot meet E_max, and why.
+struct Infeasible {
+  std::string kernel;
+  double q = 0.0;
+  double floor_error = 0.0; ///< D k_max |s - 1| (rad)
+  std::string reason;
+};
+
+struct PlanResult {
+  Problem problem;
+  std::vector<Setting> front;             ///< Pareto front (errors <= 2 pi), by increasing wall time
+  std::optional<Setting> recommendation;  ///< cheapest meeting E_max
+  std::optional<Setting> best_builtin;    ///< cheapest with a built-in kernel meeting E_max
+  std::string builtin_reason;             ///< why best_builtin is empty
+  std::optional<double> speedup_vs_builtin;
+  std::vector<Infeasible> infeasible;     ///< one line per kernel choice (the smallest floor over q)
+  std::size_t combinations = 0;
+  std::string cost_provenance;
+};
+
+/// E(dx) of one operator (see above), for k_max dx = kdx_max.
+[[nodiscard]] double predicted_phase_error(const ModifiedWavenumber& mw, Integrator integrator, double cfl,
+                                           double kdx_max, double distance_times_kmax, int samples = 160);
+
+/// Runs the enumeration. Throws std::invalid_argument ("--max-phase-error: ...") when no
+/// setting in the enumerated range meets E_max, with the smallest reachable error and why.
+[[nodiscard]] PlanResult make_plan(const Problem& problem, const PlanOptions& options);
+
+/// Completes a setting's derived fields (dt, particles, steps, wall, error) from kernel, q,
+/// correction, integrator, cfl and dx; used to predict the runs of the validation.
+[[nodiscard]] Setting evaluate_setting(const Problem& problem, const KernelChoice& choice, double q,
+                                       Integrator integrator, double cfl, double dx, const CostModel& cost);
+
+} // namespace sphdrp::plan

@@ -1,0 +1,165 @@
+// The planner's error model against closed forms, its floor for uncorrected kernels, the
+// Pareto front's order, the recommendation's optimality over the front, and the cost model's
+// structure.
+#include "sphdrp/plan/planner.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sphdrp/dispersion/stencil.hpp"
+
+namespace sphdrp::plan {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+std::string message_of(const auto& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no std::invalid_argument)";
+}
+
+Problem duct_problem(double e = 0.1) {
+  Problem p;
+  p.fmax = 1000.0;
+  p.c0 = 340.0;
+  p.distance = 50 * p.c0 / p.fmax; // 50 wavelengths
+  p.max_phase_error = e;
+  p.width = 0.3;
+  return p;
+}
+
+KernelChoice choice(const char* name, Correction c, std::vector<double> qs) {
+  return {name, builtin_kernel(name), c, true, std::move(qs)};
+}
+
+TEST(Planner, ValidatesTheProblem) {
+  Problem p = duct_problem();
+  p.fmax = -1;
+  EXPECT_EQ(message_of([&] { p.validate(); }).rfind("--fmax:", 0), 0u);
+  p = duct_problem();
+  p.distance = 0;
+  EXPECT_EQ(message_of([&] { p.validate(); }).rfind("--distance:", 0), 0u);
+  p = duct_problem();
+  p.max_phase_error = NAN;
+  EXPECT_EQ(message_of([&] { p.validate(); }).rfind("--max-phase-error:", 0), 0u);
+}
+
+TEST(Planner, ErrorModelMatchesCd2ClosedForm) {
+  // cd2 on the line with a vanishing CFL: c/c0 - 1 = sin(x)/x - 1, |x (c/c0 - 1)| = x - sin x
+  // increases, so E(X) = D k_max (1 - sin X / X).
+  const Lattice line(LatticeKind::line);
+  const ModifiedWavenumber mw(stencil_gradient(stencil("cd2"), line), {1, 0, 0}, SymbolForm::acoustic);
+  for (double X : {0.05, 0.3, 1.0, 2.5}) {
+    const double dk = 314.0;
+    EXPECT_NEAR(predicted_phase_error(mw, Integrator::rk4, 1e-6, X, dk), dk * (1 - std::sin(X) / X),
+                1e-9 * dk + 1e-6 * dk * (1 - std::sin(X) / X));
+  }
+  // Leapfrog at finite CFL: c/c0 = 2 asin(C sin x / 2) / (C x); the worst case over the band
+  // is at X here (monotone), so E(X) = D k_max |2 asin(C sin X / 2)/(C X) - 1|.
+  const double C = 0.8, X = 1.2;
+  EXPECT_NEAR(predicted_phase_error(mw, Integrator::leapfrog, C, X, 100.0),
+              100.0 * std::abs(2 * std::asin(C * std::sin(X) / 2) / (C * X) - 1), 1e-9);
+}
+
+TEST(Planner, CorrectedKernelErrorIsSecondOrderInDx) {
+  const Lattice square(LatticeKind::square);
+  const GradientOperator op = first_moment_corrected(sph_gradient(builtin_kernel("cubic"), 1.3, square));
+  const ModifiedWavenumber mw(op, {1, 0, 0}, SymbolForm::acoustic);
+  const double e1 = predicted_phase_error(mw, Integrator::rk4, 1e-4, 0.1, 1.0);
+  const double e2 = predicted_phase_error(mw, Integrator::rk4, 1e-4, 0.05, 1.0);
+  EXPECT_NEAR(e1 / e2, 4.0, 0.05);
+}
+
+TEST(Planner, UncorrectedCubicAtQ102CannotMeetTightErrorAndSaysWhy) {
+  const Problem p = duct_problem(0.1);
+  PlanOptions o;
+  o.kernels = {choice("cubic", Correction::none, {1.02})};
+  const std::string msg = message_of([&] { (void)make_plan(p, o); });
+  EXPECT_EQ(msg.rfind("--max-phase-error:", 0), 0u) << msg;
+  EXPECT_NE(msg.find("refining dx at fixed q cannot meet E"), std::string::npos) << msg;
+
+  // With the corrected kernel beside it, the plan succeeds, and the uncorrected one is listed
+  // as infeasible with a floor D k_max |s - 1|, s - 1 about 1.1 % (REFERENCES.md).
+  o.kernels.push_back(choice("cubic", Correction::first_moment, {1.02}));
+  const PlanResult r = make_plan(p, o);
+  ASSERT_TRUE(r.recommendation);
+  EXPECT_EQ(r.recommendation->correction, Correction::first_moment);
+  ASSERT_EQ(r.infeasible.size(), 1u);
+  EXPECT_EQ(r.infeasible[0].kernel, "cubic");
+  const double dk = p.k_max() * p.distance;
+  EXPECT_NEAR(r.infeasible[0].floor_error / dk, 0.011, 0.002);
+}
+
+TEST(Planner, FrontIsParetoAndRecommendationIsCheapestFeasible) {
+  const Problem p = duct_problem(0.5);
+  PlanOptions o;
+  o.kernels = {choice("cubic", Correction::first_moment, {1.0, 1.3, 1.6}),
+               choice("quintic", Correction::first_moment, {1.0, 1.2}),
+               choice("wendland_c2", Correction::none, {1.3})};
+  o.cfl_fractions = {0.2, 0.5, 0.9};
+  const PlanResult r = make_plan(p, o);
+  ASSERT_GE(r.front.size(), 3u);
+  for (std::size_t i = 1; i < r.front.size(); ++i) {
+    EXPECT_GE(r.front[i].predicted_wall_s, r.front[i - 1].predicted_wall_s);
+    EXPECT_LT(r.front[i].predicted_error, r.front[i - 1].predicted_error);
+  }
+  ASSERT_TRUE(r.recommendation);
+  EXPECT_LE(r.recommendation->predicted_error, p.max_phase_error);
+  for (const Setting& s : r.front) {
+    if (s.predicted_error <= p.max_phase_error) {
+      EXPECT_LE(r.recommendation->predicted_wall_s, s.predicted_wall_s * (1 + 1e-9));
+    }
+  }
+  ASSERT_TRUE(r.best_builtin);
+  ASSERT_TRUE(r.speedup_vs_builtin);
+  EXPECT_DOUBLE_EQ(*r.speedup_vs_builtin, 1.0); // every choice here is built in
+
+  // The recommendation's numbers are reproduced from its parameters alone.
+  const Setting& s = *r.recommendation;
+  KernelChoice ch = choice(s.kernel_source.c_str(), s.correction, {s.q});
+  const Setting again = evaluate_setting(p, ch, s.q, s.integrator, s.cfl, s.dx, o.cost);
+  EXPECT_NEAR(again.predicted_error, s.predicted_error, 1e-9 * s.predicted_error);
+  EXPECT_NEAR(again.predicted_wall_s, s.predicted_wall_s, 1e-9 * s.predicted_wall_s);
+  EXPECT_NEAR(again.dt, s.dt, 1e-15);
+  EXPECT_EQ(again.neighbours, s.neighbours);
+  // dt respects the exact stability limit.
+  EXPECT_LE(s.cfl, s.cfl_limit);
+}
+
+TEST(Planner, RefusesAnImpossibleRequest) {
+  Problem p = duct_problem(1e-9);
+  PlanOptions o;
+  o.kernels = {choice("cubic", Correction::first_moment, {1.3})};
+  const std::string msg = message_of([&] { (void)make_plan(p, o); });
+  EXPECT_EQ(msg.rfind("--max-phase-error:", 0), 0u) << msg;
+  EXPECT_NE(msg.find("smallest predicted error"), std::string::npos) << msg;
+}
+
+TEST(CostModel, IsLinearInParticlesStepsAndStages) {
+  CostModel m;
+  const double w = m.wall_time(1e4, 100, 12, Integrator::leapfrog);
+  EXPECT_NEAR(m.wall_time(2e4, 100, 12, Integrator::leapfrog), 2 * w, 1e-12 * w);
+  EXPECT_NEAR(m.wall_time(1e4, 300, 12, Integrator::leapfrog), 3 * w, 1e-12 * w);
+  EXPECT_NEAR(m.wall_time(1e4, 100, 12, Integrator::rk4), 4 * w, 1e-12 * w);
+  EXPECT_NEAR(w, 1e6 * (m.t_particle + 12 * m.t_pair), 1e-12 * w);
+}
+
+TEST(CostModel, CalibrationGivesNonNegativeFiniteConstants) {
+  const CostModel m = calibrate_cost_model(2000, 20);
+  EXPECT_TRUE(std::isfinite(m.t_particle) && m.t_particle >= 0);
+  EXPECT_TRUE(std::isfinite(m.t_pair) && m.t_pair >= 0);
+  EXPECT_GT(m.t_particle + m.t_pair, 0.0);
+  EXPECT_NE(m.provenance.find("calibrated"), std::string::npos);
+  EXPECT_THROW((void)calibrate_cost_model(10, 20), std::invalid_argument);
+}
+
+} // namespace
+} // namespace sphdrp::plan
