@@ -443,6 +443,54 @@ PaperOutput paper(const PaperRequest& req, const std::string& command_line) {
                      tol_json["kstar_dx_with_this_tol"].get<double>(), tol_json["curve_command"].get<std::string>(),
                      tol_json["command"].get<std::string>());
 
+  // ---- summary at the top --------------------------------------------------------------------
+  {
+    auto find_row = [&](const char* lattice) -> const std::pair<Setting, KstarResult>& {
+      for (const auto& r : rows)
+        if (r.first.kernel == "cubic" && r.first.lattice == lattice && !r.first.all_directions &&
+            r.first.form == "directional" && r.first.criterion == "abs" && r.first.correction == "none")
+          return r;
+      return rows.front();
+    };
+    const auto& sq = find_row("square");
+    const auto& ln = find_row("line");
+    std::string sum = "## Summary\n\n";
+    sum += fmt::format("- k*dx at h = {} dx, cubic spline, abs criterion tol {}: {:.4f} on the 2D square lattice along x "
+                       "({:+.2f} % from the paper's {}), {:.4f} on the 1D line ({:+.2f} %). `{}`\n",
+                       num(q0), num(req.tol), sq.second.point.kstar_dx,
+                       100.0 * (sq.second.point.kstar_dx - paper_k) / paper_k, num(paper_k), ln.second.point.kstar_dx,
+                       100.0 * (ln.second.point.kstar_dx - paper_k) / paper_k, sq.first.command());
+    sum += fmt::format("- Closest of the {} readings tried: {} lattice, {}, {} form, {} criterion, correction {}, kernel "
+                       "{}: {:.4f} ({:+.4f}).\n",
+                       rows.size(), bs.lattice, bs.all_directions ? "minimum over directions" : "along x", bs.form,
+                       bs.criterion, bs.correction, bs.kernel, br.point.kstar_dx, br.point.kstar_dx - paper_k);
+    sum += fmt::format("- The abs criterion on the square lattice gives exactly {} for tol = {:.6f} instead of {}.\n",
+                       num(paper_k), tol_json["tol"].get<double>(), num(req.tol));
+    {
+      const bool abs_false = fig4["square"]["abs_min_kstar_on_(0.5,1]"]["zeros"] != fig4["square"]["abs_min_kstar_on_(0.5,1]"]["points"] ||
+                             fig4["line"]["abs_min_kstar_on_(0.5,1]"]["zeros"] != fig4["line"]["abs_min_kstar_on_(0.5,1]"]["points"];
+      const double mid_min = std::min(fig4["square"]["abs_min_kstar_on_[1.89,2]"]["kstar_dx"].get<double>(),
+                                      fig4["line"]["abs_min_kstar_on_[1.89,2]"]["kstar_dx"].get<double>());
+      sum += fmt::format("- Figure 4's \"k*dx = 0 on (0.5, 1] and [1.89, 2]\" under abs tol {}: {} (k*dx is small but "
+                         "nonzero just above q = 0.5, k*dx at q = 1 on the line is the cd2 value {:.4f}, and on [1.89, 2] "
+                         "k*dx >= {:.4f}). Under the phase criterion k*dx = 0 on the q runs {} (square) and {} (line).\n",
+                         num(req.tol), abs_false ? "false" : "confirmed",
+                         fig4["claims"]["q1_line"]["kstar_dx"].get<double>(), mid_min,
+                         inline_runs_text(fig4["square"]["phase_zero_runs"]),
+                         inline_runs_text(fig4["line"]["phase_zero_runs"]));
+    }
+    sum += fmt::format("- Peaks decrease with q: {}. Local maxima near q = 1.02, 2.02, 3.02, 4.02 (within 0.1): ",
+                       fig4["claims"]["peaks_decreasing"].get<bool>() ? "yes" : "no");
+    for (const char* lat : {"square", "line"}) {
+      sum += fmt::format("{} lattice", lat);
+      for (const auto& e : fig4[lat]["peaks_near_paper_q"])
+        sum += fmt::format(" {}", e.contains("distance") && e["distance"].get<double>() <= 0.1 ? "yes" : "no");
+      sum += std::string(lat) == "square" ? "; " : ".\n\n";
+    }
+    const auto at = md.find("## Figure 2");
+    md.insert(at == std::string::npos ? md.size() : at, sum);
+  }
+
   md += md3 + md4;
   md += "## Files\n\n- fig2_curve.csv, fig3_curves.csv: curves (kdx, kbar_dx, abs_error, phase and group velocity ratios).\n"
         "- fig4_sweep_line.csv, fig4_sweep_square.csv: q, kstar_dx, ppw, neighbours.\n"
