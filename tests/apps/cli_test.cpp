@@ -354,6 +354,14 @@ TEST(CliErrors, ExitTwoWithOneLineNamingTheOptionAndNoFile) {
       {"sweep --dim 3 --lattice square", "--lattice", "cubic"},
       {"kernels eval --kernel cubic --dim 5 --at 1", "--dim", "1..3"},
       {"kernels eval --kernel cubic --at nan", "--at", "finite"},
+      {"kstar --q 1 --dim 1 --theta 30", "--theta", "0"},
+      {"kstar --q 1 --elevation 10", "--elevation", "3D"},
+      {"kstar --stencil cd4 --lattice hex", "--stencil", "square"},
+      {"kstar --q 1 --form sideways", "--form", "directional"},
+      {"kstar --q 1 --correction full", "--correction", "first-moment"},
+      {"curve --q 1 --kdx-max 4", "--kdx-max", "(0, pi]"},
+      {"sweep --q-min 2 --q-max 1 --q-step 0.1", "--q-max", "--q-min"},
+      {"kstar --q 1 --format xml", "--format", "csv"},
   };
   TempDir dir;
   for (const BadInput& c : cases) {
@@ -394,6 +402,28 @@ TEST(CliHelp, EveryOptionIsExplained) {
   for (const char* opt : {"--q-min", "--q-max", "--q-step"}) EXPECT_TRUE(Contains(s.out, opt)) << opt;
 }
 
+TEST(CliOutput, TextFormatHasAHeaderAndTheTable) {
+  const CliRun r = run("curve --kernel cubic --q 1 --dim 1 --n 3 --format text");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(StartsWith(r.out, "sphdrp "));
+  EXPECT_TRUE(Contains(r.out, "q = h/dx"));
+  EXPECT_TRUE(Contains(r.out, "kbar_dx"));
+  EXPECT_EQ(lines(r.out.substr(r.out.find("kdx  "))), 4); // header + 3 rows
+}
+
+TEST(CliSweep, AllDirectionsAddsTheMinimisingTheta) {
+  const json j = run_json("sweep --kernel cubic --dim 2 --q-min 1 --q-max 1.04 --q-step 0.02 --all-directions");
+  ASSERT_EQ(j["points"].size(), 3u);
+  const sphdrp::Lattice sq(sphdrp::LatticeKind::square);
+  for (const json& p : j["points"]) {
+    ASSERT_TRUE(p.contains("theta_deg"));
+    const double q = p["q"].get<double>();
+    const auto m = sphdrp::deviating_point_all_directions(sphdrp::sph_gradient(sphdrp::builtin_kernel("cubic"), q, sq),
+                                                          sq, sphdrp::SymbolForm::directional, {});
+    EXPECT_EQ(p["kstar_dx"].get<double>(), m.point.kstar_dx) << q;
+  }
+}
+
 // ---- paper --------------------------------------------------------------------------------
 
 TEST(CliPaper, WritesEveryFileWithThePapersNumbers) {
@@ -426,6 +456,14 @@ TEST(CliPaper, WritesEveryFileWithThePapersNumbers) {
   const Csv sweep = parse_csv(slurp(out / "fig4_sweep_square.csv"));
   EXPECT_EQ(sweep.header, (std::vector<std::string>{"q", "kstar_dx", "ppw", "neighbours"}));
   EXPECT_EQ(sweep.rows.size(), 4500u); // q = 0.501 .. 5 step 0.001 (q = 0.5 skipped)
+  // A second run into a path that is a file fails with status 2 and leaves the file alone.
+  const fs::path file = dir.path / "plain";
+  { std::ofstream(file) << "keep"; }
+  const CliRun bad = run(fmt::format("paper --out '{}'", file.string()));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(lines(bad.err), 1);
+  EXPECT_TRUE(StartsWith(bad.err, "sphdrp paper: --out"));
+  EXPECT_EQ(slurp(file), "keep");
   const std::string report = slurp(out / "report.md");
   EXPECT_TRUE(Contains(report, "0.372"));
   EXPECT_TRUE(Contains(report, "sphdrp kstar"));
