@@ -275,6 +275,46 @@ TEST(CliKstar, AllDirectionsReportsTheMinimisingTheta) {
   EXPECT_TRUE(IsNear(t["kstar_dx"].get<double>(), a["kstar_dx"].get<double>(), 1e-12));
 }
 
+TEST(CliKstar, KernelFileDefaultsToItsDesignQAndLattice) {
+  // The cubic spline written as a quintic Hermite spline (exact: a cubic matches w, w', w'' at
+  // the knots 0, 1, 2, and the quintic with those six values is unique), with sigma_d of
+  // REFERENCES.md. Selected by file, it must reproduce the built-in cubic at the design q.
+  sphdrp::KernelFile f;
+  f.name = "cubic_as_file";
+  f.description = "the M4 cubic spline as a kernel file (test)";
+  f.valid_dims = {1, 2, 3};
+  f.support_factor = 2.0;
+  f.design_q = 1.02;
+  f.design_lattice = "square";
+  f.design_radius = 2.0 * 1.02;
+  f.knots.t = {0.0, 1.0, 2.0};
+  f.knots.w = {1.0, 0.25, 0.0};
+  f.knots.dw = {0.0, -0.75, 0.0};
+  f.knots.d2w = {-3.0, 1.5, 0.0};
+  f.sigma = {{1, 2.0 / 3.0}, {2, 10.0 / (7.0 * std::numbers::pi)}, {3, 1.0 / std::numbers::pi}};
+  f.objective.kind = "tam-webb";
+  f.provenance.command = "cli_test";
+  f.provenance.tool = "sphdrp test";
+  TempDir dir;
+  const fs::path file = dir.path / "cubic_as_file.json";
+  { std::ofstream(file) << sphdrp::to_json(f); }
+  const json j = run_json(fmt::format("kstar --kernel '{}'", file.string()));
+  EXPECT_EQ(j["q"].get<double>(), 1.02);
+  EXPECT_EQ(j["lattice"], "square");
+  EXPECT_TRUE(IsNear(j["kstar_dx"].get<double>(),
+                     library_kstar("cubic", 1.02, sphdrp::LatticeKind::square).kstar_dx, 1e-9));
+  // An explicit --q and --dim override the design values.
+  const json l = run_json(fmt::format("kstar --kernel '{}' --q 1 --dim 1", file.string()));
+  EXPECT_TRUE(IsNear(l["kstar_dx"].get<double>(), 0.311, 5e-4));
+  // A broken file: exit 2, one line naming the file.
+  const fs::path bad = dir.path / "bad.json";
+  { std::ofstream(bad) << "{\"format\": \"sphdrp-kernel\"}"; }
+  const CliRun r = run(fmt::format("kstar --kernel '{}'", bad.string()));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_TRUE(Contains(r.err, "bad.json"));
+}
+
 // ---- sweep --------------------------------------------------------------------------------
 
 TEST(CliSweep, ColumnsValuesNeighboursAndPeaks) {
