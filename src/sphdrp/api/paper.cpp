@@ -445,10 +445,11 @@ PaperOutput paper(const PaperRequest& req, const std::string& command_line) {
 
   // ---- summary at the top --------------------------------------------------------------------
   {
-    auto find_row = [&](const char* lattice) -> const std::pair<Setting, KstarResult>& {
+    auto find_row = [&](const char* lattice, const char* kernel = "cubic",
+                        const char* correction = "none") -> const std::pair<Setting, KstarResult>& {
       for (const auto& r : rows)
-        if (r.first.kernel == "cubic" && r.first.lattice == lattice && !r.first.all_directions &&
-            r.first.form == "directional" && r.first.criterion == "abs" && r.first.correction == "none")
+        if (r.first.kernel == kernel && r.first.lattice == lattice && !r.first.all_directions &&
+            r.first.form == "directional" && r.first.criterion == "abs" && r.first.correction == correction)
           return r;
       return rows.front();
     };
@@ -464,6 +465,17 @@ PaperOutput paper(const PaperRequest& req, const std::string& command_line) {
                        "{}: {:.4f} ({:+.4f}).\n",
                        rows.size(), bs.lattice, bs.all_directions ? "minimum over directions" : "along x", bs.form,
                        bs.criterion, bs.correction, bs.kernel, br.point.kstar_dx, br.point.kstar_dx - paper_k);
+    {
+      const auto& eq4 = find_row("square", "cubic_eq4");
+      const auto& fm = find_row("square", "cubic", "first-moment");
+      sum += fmt::format("- The paper's literal Eq. 4 (integral 1.5, so kbar/k -> about 1.5) gives k*dx = {:.4f} on the square "
+                         "lattice: the paper cannot have used it as printed. `{}`\n",
+                         eq4.second.point.kstar_dx, eq4.first.command());
+      sum += fmt::format("- The first-moment correction (small-k slope exactly 1) lowers the square-lattice k*dx to {:.4f}: "
+                         "the uncorrected value owes part of its reach to its fast small-k slope (Figure 2 above), which "
+                         "makes kbar dx - k dx rise, pass through zero and only then fall to -tol. `{}`\n",
+                         fm.second.point.kstar_dx, fm.first.command());
+    }
     sum += fmt::format("- The abs criterion on the square lattice gives exactly {} for tol = {:.6f} instead of {}.\n",
                        num(paper_k), tol_json["tol"].get<double>(), num(req.tol));
     {
