@@ -40,7 +40,7 @@ try:
 except ImportError:
     _build_info = None
 
-__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "duct", "Kernel", "have_core",
+__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "duct", "design", "Kernel", "have_core",
            "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
@@ -157,7 +157,7 @@ def duct(*, config: str | None = None, kernel: str | None = None, q: float | Non
          pml_alpha: float | None = None, pml_order: int | None = None, probe=None,
          t_end: float | None = None, operator: str | None = None, threads: int | None = None,
          allow_unstable: bool = False, rho0: float | None = None, c0: float | None = None,
-         out: str | None = None) -> dict:
+         pml_reference: bool = False, out: str | None = None) -> dict:
     """``sphdrp duct``: the 2D duct of Section 5 (Figure 6). Options not given take the
     command line's defaults (Table 1); ``probe`` is a list of (x, y) in metres or "x,y".
 
@@ -174,7 +174,8 @@ def duct(*, config: str | None = None, kernel: str | None = None, q: float | Non
     raw = core.duct(config=config, kernel=kernel, q=q, dx=dx, dt=dt, integrator=integrator,
                     length=length, height=height, pml_layers=pml_layers, pml_alpha=pml_alpha,
                     pml_order=pml_order, probe=probe, t_end=t_end, operator=operator,
-                    threads=threads, allow_unstable=allow_unstable, rho0=rho0, c0=c0)
+                    threads=threads, allow_unstable=allow_unstable, rho0=rho0, c0=c0,
+                    pml_reference=pml_reference)
     import json as _json
     from . import io as _io
     result = {
@@ -196,6 +197,39 @@ def duct(*, config: str | None = None, kernel: str | None = None, q: float | Non
             tmp = d / (name + ".tmp")
             tmp.write_text(text)
             tmp.replace(d / name)
+    return result
+
+
+def design(*, dim: int | None = None, lattice: str | None = None, radius: float = 3.1,
+           q: float | None = None, directions: int | None = None, objective: str = "kstar",
+           eta: str | float = "sweep", criterion: str = "abs", tol: float = 0.005,
+           form: str = "acoustic", robust_q: float | None = None, no_consistency: bool = False,
+           nonneg: bool = False, max_symbol_norm: float | None = None, algorithm: str = "slsqp",
+           starts: int = 4, seed: int = 1, max_evaluations: int = 3000, name: str | None = None,
+           out: str | None = None, progress: bool = False) -> dict:
+    """``sphdrp design``: a DRP-style kernel optimised with NLopt (keyword arguments are the
+    options; ``no_consistency``/``nonneg`` the flags). Returns {"file": the kernel file (the
+    JSON `sphdrp design` writes, as a dict; its provenance names this call), "json": its text,
+    "kernel": the sphdrp.Kernel, "optimiser_status", "evaluations"}. With ``out`` the file is
+    also written, and ``sphdrp.curve(kernel=out)`` etc. use it (q defaults to the design q)."""
+    core = _need_core()
+    if not hasattr(core, "design"):
+        raise ImportError("this build of sphdrp._core has no kernel design (sphdrp::design)")
+    raw = core.design(dim=dim, lattice=lattice, radius=radius, q=q, directions=directions,
+                      objective=objective, eta=eta, criterion=criterion, tol=tol, form=form,
+                      robust_q=robust_q, no_consistency=no_consistency, nonneg=nonneg,
+                      max_symbol_norm=max_symbol_norm, algorithm=algorithm, starts=starts,
+                      seed=seed, max_evaluations=max_evaluations, name=name, progress=progress)
+    import json as _json
+    result = {"file": _json.loads(raw["json"]), "json": raw["json"], "kernel": raw["kernel"],
+              "optimiser_status": raw["status"], "evaluations": raw["evaluations"]}
+    if out is not None:
+        from pathlib import Path as _Path
+        p = _Path(out)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        tmp = p.with_name(p.name + ".tmp")
+        tmp.write_text(raw["json"])
+        tmp.replace(p)
     return result
 
 

@@ -29,6 +29,13 @@
 #include "sphdrp/api/document.hpp"
 #include "sphdrp/kernels/kernel.hpp"
 
+#ifdef SPHDRP_HAVE_DESIGN
+#include <cstdio>
+
+#include "sphdrp/design/design.hpp"
+#include "sphdrp/kernels/kernel_file.hpp"
+#endif
+
 #ifdef SPHDRP_HAVE_ACOUSTICS
 #include <filesystem>
 
@@ -187,6 +194,98 @@ sphdrp::api::OperatorRequest operator_request(const std::optional<std::string>& 
   return r;
 }
 
+#ifdef SPHDRP_HAVE_DESIGN
+/// Options of `sphdrp design` (apps/sphdrp/cmd_design.cpp); std::nullopt = not given.
+struct DesignArgs {
+  std::optional<long long> dim, directions;
+  std::optional<std::string> lattice, name;
+  double radius = 3.1;
+  std::optional<double> q, robust_q, max_symbol_norm;
+  std::string objective = "kstar", eta = "sweep", criterion = "abs", form = "acoustic", algorithm = "slsqp";
+  double tol = 0.005;
+  bool no_consistency = false, nonneg = false, progress = false;
+  long long starts = 4, max_evaluations = 3000;
+  unsigned long long seed = 1;
+};
+
+/// cmd_design.cpp's parse_eta.
+double parse_eta(const std::string& s) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != s.size() || !std::isfinite(v) || !(v > 0.0) || !(v <= kPi))
+    throw std::invalid_argument(fmt::format("--eta: '{}' must be 'sweep' or a number in (0, pi]", s));
+  return v;
+}
+
+/// `sphdrp design`: the same checks (CLI11's, in option order, then the callback's), the same
+/// request and design_kernel(); returns the kernel file's JSON text and the Kernel.
+py::dict run_design(const DesignArgs& a) {
+  namespace ds = sphdrp::design;
+  if (a.dim) cli::integer_range("--dim", *a.dim, 1, 3);
+  if (a.lattice) cli::member("--lattice", *a.lattice, {"line", "square", "hex", "cubic"});
+  cli::positive("--radius", a.radius);
+  if (a.q) cli::positive("--q", *a.q);
+  if (a.directions) cli::integer_range("--directions", *a.directions, 1, 91);
+  cli::member("--objective", a.objective, {"tam-webb", "minimax", "kstar"});
+  cli::member("--criterion", a.criterion, {"abs", "phase"});
+  cli::positive("--tol", a.tol);
+  cli::member("--form", a.form, {"directional", "acoustic"});
+  if (a.robust_q) cli::positive("--robust-q", *a.robust_q);
+  if (a.max_symbol_norm) cli::positive("--max-symbol-norm", *a.max_symbol_norm);
+  cli::member("--algorithm", a.algorithm, {"slsqp", "cobyla"});
+  cli::integer_range("--starts", a.starts, 1, 1000);
+  cli::integer_range("--max-evaluations", a.max_evaluations, 10, 10000000);
+
+  ds::DesignRequest r;
+  const int dim = a.dim ? static_cast<int>(*a.dim) : 1;
+  if (a.lattice) {
+    r.lattice = sphdrp::parse_lattice(*a.lattice);
+    if (a.dim && sphdrp::Lattice(r.lattice).dim() != dim)
+      throw std::invalid_argument(fmt::format("--lattice: '{}' is a {}D lattice but --dim is {}", *a.lattice,
+                                              sphdrp::Lattice(r.lattice).dim(), dim));
+  } else {
+    r.lattice = sphdrp::default_lattice(dim);
+  }
+  r.radius = a.radius;
+  r.q = a.q;
+  r.directions = a.directions ? static_cast<int>(*a.directions) : 0;
+  r.objective = ds::parse_objective(a.objective);
+  if (a.eta != "sweep") r.eta = parse_eta(a.eta);
+  r.criterion = sphdrp::parse_criterion(a.criterion);
+  r.tol = a.tol;
+  r.form = sphdrp::parse_form(a.form);
+  r.robust_q = a.robust_q;
+  r.consistency = !a.no_consistency;
+  r.nonneg = a.nonneg;
+  r.max_symbol_norm = a.max_symbol_norm;
+  r.algorithm = ds::parse_algorithm(a.algorithm);
+  r.starts = static_cast<int>(a.starts);
+  r.seed = a.seed;
+  r.max_evaluations = static_cast<int>(a.max_evaluations);
+  if (a.name) r.name = *a.name;
+  r.command = "python: sphdrp.design(...)";
+  if (a.progress) r.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  std::optional<ds::DesignResult> res;
+  std::string text;
+  {
+    py::gil_scoped_release release;
+    res.emplace(ds::design_kernel(r));
+    text = sphdrp::to_json(res->file);
+  }
+  py::dict d;
+  d["json"] = text;
+  d["kernel"] = py::cast(res->kernel);
+  d["status"] = res->status;
+  d["evaluations"] = res->evaluations;
+  return d;
+}
+#endif
+
 #ifdef SPHDRP_HAVE_ACOUSTICS
 /// Options of `sphdrp duct` (apps/sphdrp/cmd_duct.cpp); std::nullopt = not given.
 struct DuctArgs {
@@ -195,6 +294,7 @@ struct DuctArgs {
   std::optional<long long> pml_layers, pml_order, threads;
   std::optional<std::vector<std::string>> probe;
   bool allow_unstable = false;
+  bool pml_reference = false;
 };
 
 /// `sphdrp duct` without the files: the same configuration steps (defaults, then the TOML
@@ -254,7 +354,8 @@ py::dict run_duct(const DuctArgs& a) {
     const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
     ac::RunResult result = ac::run(solver);
     result.setup_s = setup_s;
-    const ac::DuctAnalysis analysis = ac::analyse(solver, result);
+    ac::DuctAnalysis analysis = ac::analyse(solver, result);
+    if (a.pml_reference) analysis.reference = ac::reference_reflection(c, result);
     std::vector<std::string> names;
     for (std::size_t i = 0; i < result.probes.size(); ++i) {
       probes.push_back(ac::probe_csv(result, analysis, i));
@@ -440,6 +541,36 @@ PYBIND11_MODULE(_core, m) {
       "`sphdrp sweep`: k*dx against q = h/dx (Figure 4). Table columns q, kstar_dx, ppw, neighbours; "
       "`peaks` lists the local maxima.");
 
+#ifdef SPHDRP_HAVE_DESIGN
+  // ---- design -------------------------------------------------------------------------------
+  m.def(
+      "design",
+      [](std::optional<long long> dim, const std::optional<std::string>& lattice, double radius, std::optional<double> q,
+         std::optional<long long> directions, const std::string& objective, const py::object& eta,
+         const std::string& criterion, double tol, const std::string& form, std::optional<double> robust_q,
+         bool no_consistency, bool nonneg, std::optional<double> max_symbol_norm, const std::string& algorithm,
+         long long starts, unsigned long long seed, long long max_evaluations, const std::optional<std::string>& name,
+         bool progress) {
+        DesignArgs a;
+        a.dim = dim; a.lattice = lattice; a.radius = radius; a.q = q; a.directions = directions;
+        a.objective = objective;
+        a.eta = py::isinstance<py::str>(eta) ? eta.cast<std::string>() : cli::num(eta.cast<double>());
+        a.criterion = criterion; a.tol = tol; a.form = form; a.robust_q = robust_q;
+        a.no_consistency = no_consistency; a.nonneg = nonneg; a.max_symbol_norm = max_symbol_norm;
+        a.algorithm = algorithm; a.starts = starts; a.seed = seed; a.max_evaluations = max_evaluations;
+        a.name = name; a.progress = progress;
+        return run_design(a);
+      },
+      py::kw_only(), py::arg("dim") = py::none(), py::arg("lattice") = py::none(), py::arg("radius") = 3.1,
+      py::arg("q") = py::none(), py::arg("directions") = py::none(), py::arg("objective") = "kstar",
+      py::arg("eta") = "sweep", py::arg("criterion") = "abs", py::arg("tol") = 0.005, py::arg("form") = "acoustic",
+      py::arg("robust_q") = py::none(), py::arg("no_consistency") = false, py::arg("nonneg") = false,
+      py::arg("max_symbol_norm") = py::none(), py::arg("algorithm") = "slsqp", py::arg("starts") = 4,
+      py::arg("seed") = 1ULL, py::arg("max_evaluations") = 3000, py::arg("name") = py::none(),
+      py::arg("progress") = false,
+      "`sphdrp design`: a DRP-style kernel optimised with NLopt. Returns the kernel file's JSON text and the Kernel.");
+#endif
+
 #ifdef SPHDRP_HAVE_ACOUSTICS
   // ---- duct ---------------------------------------------------------------------------------
   m.def(
@@ -450,12 +581,12 @@ PYBIND11_MODULE(_core, m) {
          std::optional<double> pml_alpha, std::optional<long long> pml_order,
          const std::optional<std::vector<std::string>>& probe, std::optional<double> t_end,
          const std::optional<std::string>& op, std::optional<long long> threads, bool allow_unstable,
-         std::optional<double> rho0, std::optional<double> c0) {
+         std::optional<double> rho0, std::optional<double> c0, bool pml_reference) {
         DuctArgs a;
         a.config = config; a.kernel = kernel; a.q = q; a.dx = dx; a.dt = dt; a.integrator = integrator;
         a.length = length; a.height = height; a.pml_layers = pml_layers; a.pml_alpha = pml_alpha;
         a.pml_order = pml_order; a.probe = probe; a.t_end = t_end; a.op = op; a.threads = threads;
-        a.allow_unstable = allow_unstable; a.rho0 = rho0; a.c0 = c0;
+        a.allow_unstable = allow_unstable; a.rho0 = rho0; a.c0 = c0; a.pml_reference = pml_reference;
         return run_duct(a);
       },
       py::kw_only(), py::arg("config") = py::none(), py::arg("kernel") = py::none(), py::arg("q") = py::none(),
@@ -464,6 +595,7 @@ PYBIND11_MODULE(_core, m) {
       py::arg("pml_alpha") = py::none(), py::arg("pml_order") = py::none(), py::arg("probe") = py::none(),
       py::arg("t_end") = py::none(), py::arg("operator") = py::none(), py::arg("threads") = py::none(),
       py::arg("allow_unstable") = false, py::arg("rho0") = py::none(), py::arg("c0") = py::none(),
+      py::arg("pml_reference") = false,
       "`sphdrp duct`: the 2D duct run (Section 5, Figure 6). Returns the texts of summary.json, probe_<i>.csv "
       "and dispersion_measured.csv (sphdrp.duct parses them).");
 #endif

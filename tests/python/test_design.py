@@ -1,0 +1,84 @@
+"""sphdrp.design equals `sphdrp design` (same kernel file but for the provenance's command and
+timing), fails like it, and its kernel files work everywhere a kernel name does: in the
+bindings as on the command line, and in the design figure."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from conftest import png_ok, run_cli
+
+from sphdrp import figures
+
+SMALL = dict(dim=1, radius=2.1, objective="tam-webb", eta=1.0)
+SMALL_ARGS = ["--dim", "1", "--radius", "2.1", "--objective", "tam-webb", "--eta", "1"]
+
+
+@pytest.fixture(scope="module")
+def design(sp):
+    if not hasattr(sp._core, "design"):
+        pytest.fail("sphdrp._core was built without sphdrp::design")
+    return sp.design
+
+
+def _comparable(file: dict) -> dict:
+    f = json.loads(json.dumps(file))
+    f.get("provenance", {}).pop("command", None)
+    f.get("provenance", {}).pop("elapsed_s", None)
+    return f
+
+
+def test_design_equals_cli(design, cli, tmp_path):
+    out = tmp_path / "k.json"
+    run_cli(cli, "design", *SMALL_ARGS, "--out", str(out), "--quiet")
+    r = design(**SMALL)
+    assert _comparable(json.loads(out.read_text())) == _comparable(r["file"])
+    assert r["kernel"].name == r["file"]["name"]
+
+
+def test_kernel_file_everywhere(design, sp, cli, tmp_path):
+    path = tmp_path / "designed.json"
+    r = design(**SMALL, out=str(path))
+    ks = sp.kstar(kernel=str(path))  # q defaults to the design q
+    c = json.loads(run_cli(cli, "kstar", "--kernel", str(path), "--format", "json").stdout)
+    assert ks["kstar_dx"] == c["kstar_dx"]
+    # the design's own measurement of k*dx, from the same kernel data
+    assert ks["kstar_dx"] == pytest.approx(r["file"]["achieved"]["kstar_dx"], rel=1e-9)
+    k = sp.Kernel(str(path))
+    q = k.design_q
+    x = np.linspace(0, k.support_radius(q), 2001)
+    # normalised in 1D: integral over [-R, R] of W = 1
+    assert 2 * np.trapz(k.value(x, q, 1), x) == pytest.approx(1.0, abs=1e-6)
+    cv = sp.curve(kernel=str(path), n=50)
+    cc = json.loads(run_cli(cli, "curve", "--kernel", str(path), "--n", "50", "--format", "json").stdout)
+    np.testing.assert_array_equal(cv["kbar_dx"], [p["kbar_dx"] for p in cc[cv["table"]]])
+
+
+@pytest.mark.parametrize("args,kw", [
+    (["--eta", "x"], dict(eta="x")),
+    (["--lattice", "hex", "--dim", "3"], dict(lattice="hex", dim=3)),
+    (["--objective", "best"], dict(objective="best")),
+    (["--criterion", "group"], dict(criterion="group")),
+    (["--starts", "0"], dict(starts=0)),
+    (["--radius", "-1"], dict(radius=-1)),
+    (["--radius", "9"], dict(radius=9)),
+])
+def test_design_errors_match_cli(design, cli, tmp_path, args, kw):
+    p = run_cli(cli, "design", *args, "--out", str(tmp_path / "k.json"), "--quiet", check=False)
+    assert p.returncode == 2, p.stderr
+    line = p.stderr.strip()
+    assert line.startswith("sphdrp design: ") and "\n" not in line
+    with pytest.raises(ValueError) as e:
+        design(**kw)
+    assert str(e.value) == line[len("sphdrp design: "):]
+
+
+def test_design_figure(design, tmp_path):
+    d = tmp_path / "kernels"
+    design(**SMALL, out=str(d / "a.json"))
+    design(dim=1, radius=3.1, objective="tam-webb", eta=1.5, name="wide", out=str(d / "b.json"))
+    paths = figures.make_fig_design(d, tmp_path / "fig_design")
+    assert png_ok(paths[0])
