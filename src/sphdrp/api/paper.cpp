@@ -472,7 +472,7 @@ PaperOutput paper(const PaperRequest& req, const std::string& command_line) {
                          "lattice: the paper cannot have used it as printed. `{}`\n",
                          eq4.second.point.kstar_dx, eq4.first.command());
       sum += fmt::format("- The first-moment correction (small-k slope exactly 1) lowers the square-lattice k*dx to {:.4f}: "
-                         "the uncorrected value owes part of its reach to its fast small-k slope (Figure 2 above), which "
+                         "the uncorrected value owes part of its reach to its fast small-k slope (see Figure 2 below), which "
                          "makes kbar dx - k dx rise, pass through zero and only then fall to -tol. `{}`\n",
                          fm.second.point.kstar_dx, fm.first.command());
     }
