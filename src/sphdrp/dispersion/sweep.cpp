@@ -29,6 +29,7 @@ struct AxisSeries {
   std::vector<std::size_t> first;    ///< terms of radius i: [first[i], first[i + 1])
   std::vector<std::size_t> harmonic; ///< m - 1
   std::vector<double> weight;        ///< sum of s_j over the neighbours at that radius and m
+  std::vector<std::size_t> top;      ///< the largest m at radius i
   std::size_t harmonics = 0;
 };
 
@@ -59,6 +60,11 @@ AxisSeries axis_series(const std::vector<Offset>& neighbours, const Vec3& e) {
     a.harmonics = std::max(a.harmonics, h + 1);
   }
   a.first.push_back(a.harmonic.size());
+  for (std::size_t i = 0; i + 1 < a.first.size(); ++i) {
+    std::size_t top = 0;
+    for (std::size_t t = a.first[i]; t < a.first[i + 1]; ++t) top = std::max(top, a.harmonic[t] + 1);
+    a.top.push_back(top);
+  }
   return a;
 }
 
@@ -84,10 +90,8 @@ std::vector<double> axis_coefficients(const AxisSeries& a, const Kernel& kernel,
     if (dw == 0.0) continue;
     const double f2 = -2.0 * scale * dw * inv_rad[i];
     const std::size_t end = first[i + 1];
-    for (std::size_t t = first[i]; t < end; ++t) {
-      cm[harmonic[t]] += f2 * weight[t];
-      used = std::max(used, harmonic[t] + 1);
-    }
+    for (std::size_t t = first[i]; t < end; ++t) cm[harmonic[t]] += f2 * weight[t];
+    used = std::max(used, a.top[i]);
   }
   c.resize(used);
   return c;
