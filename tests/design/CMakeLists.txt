@@ -1,0 +1,7 @@
+# Tests of sphdrp/kernels/spline_kernel, kernels/kernel_file and sphdrp::design (issue 3).
+sphdrp_add_test(sphdrp_spline_kernel_test SOURCES spline_kernel_test.cpp)
+target_include_directories(sphdrp_spline_kernel_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+sphdrp_add_test(sphdrp_kernel_file_test SOURCES kernel_file_test.cpp)
+target_include_directories(sphdrp_kernel_file_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+sphdrp_add_test(sphdrp_design_test SOURCES design_test.cpp LIBS sphdrp::design)
+target_include_directories(sphdrp_design_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
