@@ -364,13 +364,16 @@ def make_fig_polar(out: Path, *, step_deg: float = 2.0, ppw: float = 8.0,
 
 
 def make_fig_design(kernel_dir: Path, out: Path, *, n: int = 600,
-                    reference: tuple[str, float] = ("cubic", 1.02)) -> list[Path]:
-    """Designed kernels (``data/kernels/*.json``) beside the cubic spline: shape and curve."""
+                    reference: tuple[str, float] = ("cubic", 1.02),
+                    lattices: Sequence[str] = ("square", "line", "hex", "cubic")) -> list[Path]:
+    """Designed kernels (``data/kernels/*.json``) beside the cubic spline: shape and curve,
+    one row per lattice the files were designed for."""
     files = sorted(Path(kernel_dir).glob("*.json")) if Path(kernel_dir).is_dir() else []
     if not files:
         raise Skip(f"no designed kernel in {kernel_dir} (written by `sphdrp design --out`)")
     sp = _core()
-    items, lattice = [], None
+    dims = {"line": 1, "square": 2, "hex": 2, "cubic": 3}
+    groups: dict[str, list] = {}
     for f in files:
         try:
             k = sp.Kernel(str(f))
@@ -378,24 +381,28 @@ def make_fig_design(kernel_dir: Path, out: Path, *, n: int = 600,
             print(f"fig_design: skipping {f.name}: {e}")
             continue
         lat = k.design_lattice or "square"
-        if lattice is None:
-            lattice = lat
-        if lat != lattice:
-            continue
         q = k.design_q or 1.0
-        dim = {"line": 1, "square": 2, "hex": 2, "cubic": 3}.get(lat, 2)
         r = np.linspace(0, k.support_radius(q), 300)
-        items.append({"name": f"{k.name} (q = {q:g})", "r": r, "W": k.value(r, q, dim),
-                      "curve": sp.curve(kernel=str(f), lattice=lat, n=n),
-                      "kstar": sp.kstar(kernel=str(f), lattice=lat)["kstar_dx"]})
-    if not items:
+        try:
+            achieved = io.read_json(f).get("achieved", {})
+        except (OSError, ValueError, AttributeError):
+            achieved = {}
+        crit, tol = achieved.get("criterion", "abs"), achieved.get("tol", 0.005)
+        groups.setdefault(lat, []).append({
+            "name": f"{k.name} (q = {q:g}; {crit} {tol:g})", "r": r,
+            "W": k.value(r, q, dims.get(lat, 2)),
+            "curve": sp.curve(kernel=str(f), lattice=lat, n=n),
+            "kstar": sp.kstar(kernel=str(f), lattice=lat, criterion=crit, tol=tol)["kstar_dx"],
+            "design_kstar": achieved.get("kstar_dx")})
+    if not groups:
         raise Skip(f"no loadable designed kernel in {kernel_dir}")
     name, q = reference
     ref = sp.Kernel(name)
-    dim = {"line": 1, "square": 2, "hex": 2, "cubic": 3}.get(lattice, 2)
-    r = np.linspace(0, ref.support_radius(q), 300)
-    items.insert(0, {"name": f"{name} (q = {q:g})", "r": r, "W": ref.value(r, q, dim),
-                     "curve": sp.curve(kernel=name, q=q, lattice=lattice, n=n),
-                     "kstar": sp.kstar(kernel=name, q=q, lattice=lattice)["kstar_dx"]})
-    fig = plotting.fig_design(items, lattice=lattice)
+    ordered = {}
+    for lat in [x for x in lattices if x in groups] + [x for x in groups if x not in lattices]:
+        r = np.linspace(0, ref.support_radius(q), 300)
+        ordered[lat] = [{"name": f"{name} (q = {q:g})", "r": r, "W": ref.value(r, q, dims.get(lat, 2)),
+                         "curve": sp.curve(kernel=name, q=q, lattice=lat, n=n),
+                         "kstar": sp.kstar(kernel=name, q=q, lattice=lat)["kstar_dx"]}] + groups[lat]
+    fig = plotting.fig_design(ordered)
     return style.save(fig, out)

@@ -382,34 +382,43 @@ def fig_polar(theta_deg: np.ndarray, series: Mapping[str, np.ndarray], *,
     return fig
 
 
-def fig_design(kernels: Sequence[Mapping[str, Any]], *, lattice: str = "square",
-               criterion: str = "abs", tol: float = 0.005):
-    """Beyond the paper: designed kernels beside the cubic spline. Left, the normalised
-    shape W(r) dx^d against r/dx; right, kbar dx against k dx with the deviating points.
+def fig_design(kernels: Sequence[Mapping[str, Any]] | Mapping[str, Sequence[Mapping[str, Any]]], *,
+               lattice: str = "square", criterion: str = "abs", tol: float = 0.005):
+    """Beyond the paper: designed kernels beside the cubic spline, one row per lattice. Left,
+    the normalised kernel W(r) dx^d against r/dx; right, kbar dx against k dx along x with the
+    deviating points.
 
-    Items: {"name", "r" (r/dx), "W" (values), "curve" (table), "kstar" (float or None)}.
+    ``kernels``: a list of items for one lattice, or {lattice: items}. Items: {"name",
+    "r" (r/dx), "W" (values), "curve" (table), "kstar" (float or None), optionally
+    "design_kstar" (the file's achieved k*dx, minimum over directions)}.
     """
-    fig, axs = style.new_figure(1, 2, figsize=(10.0, 4.4))
-    ax0, ax1 = axs[0, 0], axs[0, 1]
-    _curve_axes(ax1)
-    for i, k in enumerate(kernels):
-        c = style.color(i)
-        ax0.plot(k["r"], k["W"], color=c, label=k["name"])
-        ks = k.get("kstar")
-        lab = k["name"] + (f", $k^*\\Delta x$ = {ks:.3f}" if ks else "")
-        ax1.plot(_col(k["curve"], "kdx"), _col(k["curve"], "kbar_dx"), color=c, label=lab)
-        if ks:
-            _mark_kstar(ax1, ks, _interp(k["curve"], ks), c)
-    ax0.axhline(0, color="0.5", lw=0.6)
-    ax0.set_xlabel(r"$r/\Delta x$ (distance in particle spacings)")
-    ax0.set_ylabel(r"$W(r)\,\Delta x^d$ (normalised kernel)")
-    ax0.set_title("kernel shape", fontsize=9.5)
-    ax0.legend(loc="upper right", fontsize=7.5)
-    ax1.set_ylim(0, math.pi)
-    ax1.legend(loc="upper left", fontsize=7.5)
-    ax1.set_title("dispersion relation along x", fontsize=9.5)
-    fig.suptitle(f"Designed kernels, {lattice} lattice, " + criterion_text(criterion, tol),
-                 fontsize=10.5)
+    groups = dict(kernels) if isinstance(kernels, Mapping) else {lattice: list(kernels)}
+    n = len(groups)
+    fig, axs = style.new_figure(n, 2, figsize=(10.0, 4.0 * n + 0.4))
+    for row, (lat, items) in enumerate(groups.items()):
+        ax0, ax1 = axs[row, 0], axs[row, 1]
+        _curve_axes(ax1)
+        for i, k in enumerate(items):
+            c = style.color(i)
+            ax0.plot(k["r"], k["W"], color=c, label=k["name"])
+            ks = k.get("kstar")
+            lab = k["name"] + (f", $k^*\\Delta x$ = {ks:.3f}" if ks else "")
+            if k.get("design_kstar"):
+                lab += f" (design: {k['design_kstar']:.3f})"
+            ax1.plot(_col(k["curve"], "kdx"), _col(k["curve"], "kbar_dx"), color=c, label=lab)
+            if ks:
+                _mark_kstar(ax1, ks, _interp(k["curve"], ks), c)
+        ax0.axhline(0, color="0.5", lw=0.6)
+        ax0.set_xlabel(r"$r/\Delta x$ (distance in particle spacings)")
+        ax0.set_ylabel(r"$W(r)\,\Delta x^d$ (normalised kernel)")
+        ax0.set_title(f"kernel shape, {lat} lattice", fontsize=9.5)
+        ax0.legend(loc="upper right", fontsize=7.5)
+        ax1.set_ylim(0, math.pi)
+        ax1.legend(loc="upper left", fontsize=7)
+        ax1.set_title(f"dispersion relation along x, {lat} lattice", fontsize=9.5)
+    fig.suptitle("Designed kernels beside the cubic spline: k*dx along x under each kernel's own "
+                 "criterion (cubic: " + criterion_text(criterion, tol) + ")\n"
+                 "design: the file's k*dx, minimum over directions (acoustic form)", fontsize=10)
     return fig
 
 
