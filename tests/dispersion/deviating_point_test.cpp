@@ -83,6 +83,34 @@ std::vector<MechanicsCase> mechanics_cases() {
        SymbolForm::directional, Criterion::abs, 0.011},
       {"cd6 phase", stencil_gradient(stencil("cd6"), line), ex, SymbolForm::directional, Criterion::phase, 0.001},
       {"bb_fdo13p group", stencil_gradient(stencil("bb_fdo13p"), line), ex, SymbolForm::directional, Criterion::group, 0.003},
+      // Tam & Webb's overshoot peaks at +0.010587 near k dx 1.18: with tol just below it the
+      // first failure is a window a few 1e-3 wide, which a scan with too long steps jumps over.
+      {"drp_tw1993 abs 0.0105 (narrow window)", stencil_gradient(stencil("drp_tw1993"), line), ex,
+       SymbolForm::directional, Criterion::abs, 0.0105},
+      {"drp_tw1993 abs 0.01058 (window 0.016 wide)", stencil_gradient(stencil("drp_tw1993"), line), ex,
+       SymbolForm::directional, Criterion::abs, 0.01058},
+      {"drp_tw1993 abs 0.0105868 (window ~0.002 wide)", stencil_gradient(stencil("drp_tw1993"), line), ex,
+       SymbolForm::directional, Criterion::abs, 0.0105868},
+      // The same kind of narrow windows for the general scan (phase, group, acoustic form):
+      // humps of |c| at 0.0091439 (tw phase, k dx 1.133), 0.0223899 (tw group, 0.943),
+      // 0.0027603 (tam7 group, 0.680) and 0.0018472 (bb_fdo13p group, 1.311, after two lower humps).
+      {"drp_tw1993 acoustic abs 0.0105868 (window)", stencil_gradient(stencil("drp_tw1993"), line), ex,
+       SymbolForm::acoustic, Criterion::abs, 0.0105868},
+      {"drp_tw1993 phase 0.009143 (window)", stencil_gradient(stencil("drp_tw1993"), line), ex,
+       SymbolForm::directional, Criterion::phase, 0.009143},
+      {"drp_tw1993 group 0.022389 (window)", stencil_gradient(stencil("drp_tw1993"), line), ex,
+       SymbolForm::directional, Criterion::group, 0.022389},
+      {"drp_tam7 group 0.00276 (window)", stencil_gradient(stencil("drp_tam7"), line), ex, SymbolForm::directional,
+       Criterion::group, 0.00276},
+      {"bb_fdo13p group 0.001847 (window)", stencil_gradient(stencil("bb_fdo13p"), line), ex, SymbolForm::directional,
+       Criterion::group, 0.001847},
+      // Extremes: very wide supports (about 5000 and 31000 neighbours).
+      {"cubic 20 square abs", sph("cubic", 20.0, LatticeKind::square), ex, SymbolForm::directional, Criterion::abs, 0.005},
+      {"cubic 20 square 45 acoustic abs", sph("cubic", 20.0, LatticeKind::square), direction_vector(45.0),
+       SymbolForm::acoustic, Criterion::abs, 0.005},
+      {"cubic 50 square abs", sph("cubic", 50.0, LatticeKind::square), ex, SymbolForm::directional, Criterion::abs, 0.005},
+      {"cubic 50 square group corr", sph("cubic", 50.0, LatticeKind::square, Correction::first_moment), ex,
+       SymbolForm::directional, Criterion::group, 0.005},
   };
 }
 

@@ -89,6 +89,17 @@ TEST(ModifiedWavenumber, UniformGridEvaluationMatchesPointwise) {
     for (std::size_t m = 0; m < mw.terms(); ++m) s += mw.coefficients()[m] * std::sin(mw.frequencies()[m] * x[i]);
     EXPECT_TRUE(IsNear(k[i], s, 1e-13));
   }
+  // A long grid: 200001 samples, where phasor rotation without re-seeding would drift by
+  // ~1e-11; the tail must still match the pointwise values to 1e-13.
+  {
+    std::vector<double> xl(200001), kl(xl.size()), dkl(xl.size());
+    for (std::size_t i = 0; i < xl.size(); ++i) xl[i] = pi * static_cast<double>(i) / 200000.0;
+    mw.evaluate(xl, kl, dkl);
+    for (std::size_t i = xl.size() - 2000; i < xl.size(); i += 3) {
+      EXPECT_TRUE(IsNear(kl[i], mw.at(xl[i]).kbar, 1e-13)) << "sample " << i;
+      EXPECT_TRUE(IsNear(dkl[i], mw.at(xl[i]).dkbar, 1e-13)) << "sample " << i;
+    }
+  }
   std::vector<double> bad(3);
   EXPECT_THROW(mw.evaluate(x, bad, dk), std::invalid_argument);
 }

@@ -133,6 +133,12 @@ TEST(Sweep, PeaksOnASyntheticSeries) {
   EXPECT_TRUE(IsNear(all[2].prominence, 0.05, 1e-15));
   EXPECT_EQ(all[1].kstar_dx, 0.5);
   EXPECT_TRUE(IsNear(all[1].ppw, 2 * pi / 0.5, 1e-15));
+  // A peak between two higher ones: its key col is the HIGHER of the two minima (0.3, not 0.2).
+  const auto mid = find_peaks(series({0.1, 0.9, 0.3, 0.5, 0.2, 0.8, 0.0}), 0.0);
+  ASSERT_EQ(mid.size(), 3u);
+  EXPECT_EQ(mid[1].kstar_dx, 0.5);
+  EXPECT_TRUE(IsNear(mid[1].prominence, 0.2, 1e-15));
+  EXPECT_TRUE(IsNear(mid[2].prominence, 0.6, 1e-15)); // 0.8: left reaches 0.9 after 0.2; right ends at 0.0
   // A prominence threshold drops the small peak.
   const auto big = find_peaks(pts, 0.06);
   ASSERT_EQ(big.size(), 2u);
