@@ -337,6 +337,9 @@ TEST(CliSweep, ColumnsValuesNeighboursAndPeaks) {
   EXPECT_TRUE(IsNear(num(c.rows[1][1]), 0.311, 5e-4)); // q = 1: the cd2 value
   const json j = run_json("sweep --kernel cubic --dim 1 --q-min 0.9 --q-max 1.6 --q-step 0.01");
   ASSERT_TRUE(j.contains("peaks"));
+  ASSERT_TRUE(j["points"].is_array());
+  EXPECT_EQ(j["n_points"].get<std::size_t>(), j["points"].size());
+  EXPECT_EQ(j["points"].size(), 71u); // q = 0.90, 0.91, ..., 1.60
   ASSERT_FALSE(j["peaks"].empty());
   EXPECT_GT(j["peaks"][0]["q"].get<double>(), 1.0);
   EXPECT_LT(j["peaks"][0]["q"].get<double>(), 1.4);

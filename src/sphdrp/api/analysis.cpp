@@ -154,10 +154,13 @@ Document kernels_document(const std::vector<KernelInfo>& kernels, const std::str
                        "sigma_1d_value", "sigma_2d_value", "sigma_3d_value", "source"};
   for (const KernelInfo& k : kernels) {
     std::string dims;
-    for (int d : k.dims) dims += (dims.empty() ? "" : " ") + std::to_string(d);
+    for (int d : k.dims) {
+      if (!dims.empty()) dims += ' ';
+      dims += std::to_string(d);
+    }
     std::vector<Json> row{k.name, k.support_factor, dims};
-    for (int d = 0; d < 3; ++d) row.push_back(k.sigma_text[static_cast<std::size_t>(d)].empty() ? Json(nullptr) : Json(k.sigma_text[static_cast<std::size_t>(d)]));
-    for (int d = 0; d < 3; ++d) row.push_back(number_or_null(k.sigma[static_cast<std::size_t>(d)]));
+    for (const std::string& t : k.sigma_text) row.push_back(t.empty() ? Json(nullptr) : Json(t));
+    for (double v : k.sigma) row.push_back(number_or_null(v));
     row.push_back(k.source);
     doc.table.rows.push_back(std::move(row));
   }
@@ -347,7 +350,7 @@ Document sweep_document(const SweepOutput& s, const std::string& command_line) {
   f["q_min"] = r.q_min;
   f["q_max"] = r.q_max;
   f["q_step"] = r.q_step;
-  f["points"] = s.result.points.size();
+  f["n_points"] = s.result.points.size();
   f["skipped"] = s.skipped_q.size();
   if (!s.skipped_q.empty())
     f["skipped_note"] = fmt::format("{} q values <= {:g} (1/kappa) skipped: no neighbour inside the support",
