@@ -17,6 +17,7 @@
 
 #include "common.hpp"
 #include "sphdrp/plan/planner.hpp"
+#include "sphdrp/plan/validation.hpp"
 
 namespace {
 
@@ -33,6 +34,8 @@ struct PlanCliOptions {
   std::vector<double> cfl_fractions{0.1, 0.2, 0.3, 0.5, 0.7, 0.9};
   double kdx_min = 0.01;
   bool calibrate = false;
+  int validate = 0;
+  double validate_max_wall = 120.0;
   unsigned threads = 0;
   sphdrp::cli::OutputOptions out;
   CLI::Option* lattice_opt = nullptr;
@@ -60,6 +63,72 @@ Json setting_json(const sphdrp::plan::Setting& s) {
               {"small_k_slope", s.small_k_slope},
               {"predicted_error", number_or_null(s.predicted_error)},
               {"predicted_wall_s", number_or_null(s.predicted_wall_s)}};
+}
+
+// --validate N: N settings of the front (uncorrected kernels: the duct solver has no
+// correction; predicted error between E/4 and 2.5 rad, where the measured phase needs no
+// unwrapping; predicted wall <= --validate-max-wall), spread evenly, plus the recommendation
+// and the best built-in setting when they qualify; each run on the duct (validation.hpp). The
+// table becomes `validation`; the front moves to the JSON member `front`.
+void validate(const PlanCliOptions& o, const sphdrp::plan::PlanResult& r, const sphdrp::plan::CostModel& cost,
+              sphdrp::api::Document& doc) {
+  using namespace sphdrp;
+  const double e = r.problem.max_phase_error;
+  auto qualifies = [&](const plan::Setting& s) {
+    return s.correction == Correction::none && s.predicted_wall_s <= o.validate_max_wall &&
+           s.predicted_error >= e / 4 && s.predicted_error <= 2.5;
+  };
+  std::vector<const plan::Setting*> pool;
+  for (const auto& s : r.front)
+    if (qualifies(s)) pool.push_back(&s);
+  std::vector<std::pair<std::string, plan::Setting>> chosen;
+  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(o.validate), pool.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t at = n == 1 ? 0 : i * (pool.size() - 1) / (n - 1);
+    chosen.emplace_back("front", *pool[at]);
+  }
+  auto add = [&](const char* role, const std::optional<plan::Setting>& s) {
+    if (s && s->correction == Correction::none && s->predicted_wall_s <= o.validate_max_wall) chosen.emplace_back(role, *s);
+  };
+  add("recommendation", r.recommendation);
+  add("best_builtin", r.best_builtin);
+  if (chosen.empty())
+    throw std::invalid_argument(fmt::format(
+        "--validate: no front setting qualifies (uncorrected kernel, predicted error in [E/4, 2.5] rad, predicted "
+        "wall <= --validate-max-wall {} s)",
+        o.validate_max_wall));
+  Json front = Json::array();
+  for (const auto& row : doc.table.rows) {
+    Json obj = Json::object();
+    for (std::size_t c = 0; c < doc.table.columns.size(); ++c) obj[doc.table.columns[c]] = row[c];
+    front.push_back(obj);
+  }
+  doc.extra["front"] = front;
+  doc.table_name = "validation";
+  doc.table.columns = {"role",          "kernel",           "q",
+                       "integrator",    "cfl_fraction",     "dx",
+                       "dt",            "ppw",              "particles",
+                       "steps",         "probe_distance",   "predicted_error",
+                       "measured_error", "error_ratio",     "predicted_error_fmax",
+                       "measured_error_fmax", "predicted_wall_s", "measured_wall_s",
+                       "wall_ratio",    "within_targets"};
+  doc.table.rows.clear();
+  int within = 0;
+  for (const auto& [role, s] : chosen) {
+    const plan::ValidationRun v = plan::validate_on_duct(r.problem, s, cost);
+    const bool ok = v.error_ratio() <= 1.5 && v.error_ratio() >= 1 / 1.5 && v.wall_ratio() <= 2 && v.wall_ratio() >= 0.5;
+    within += ok ? 1 : 0;
+    doc.table.rows.push_back({role, s.kernel, s.q, to_string(s.integrator), s.cfl_fraction, s.dx, s.dt, s.ppw,
+                              v.particles, v.steps, v.probe_distance, v.predicted_error, v.measured_error,
+                              v.error_ratio(), v.predicted_error_fmax, v.measured_error_fmax, v.predicted_wall_s,
+                              v.measured_wall_s, v.wall_ratio(), ok});
+  }
+  doc.fields["validation_runs"] = chosen.size();
+  doc.fields["validation_within_targets"] = within;
+  doc.metadata["validation"] =
+      "duct (sphdrp::acoustics, 1 thread), probes on the axis --distance apart, source bandwidth B = pi fmax; "
+      "phase error max over 48 frequencies <= fmax of |arg(P2 conj(P1) exp(-i omega d/c0))|; targets: error ratio "
+      "within 1.5x, wall ratio within 2x";
 }
 
 sphdrp::api::Document run(PlanCliOptions& o) {
@@ -134,6 +203,7 @@ sphdrp::api::Document run(PlanCliOptions& o) {
   for (const auto& i : r.infeasible)
     inf.push_back({{"kernel", i.kernel}, {"q", i.q}, {"floor_error", i.floor_error}, {"reason", i.reason}});
   doc.extra["infeasible"] = inf;
+  if (o.validate > 0) validate(o, r, po.cost, doc);
   return doc;
 }
 
@@ -184,6 +254,13 @@ void register_plan(CLI::App& app) {
   sub->add_option("--kdx-min", o->kdx_min, "smallest k_max dx enumerated, in (0, pi)")->capture_default_str();
   sub->add_flag("--calibrate", o->calibrate,
                 "time the duct solver now (two short runs, one thread) instead of the built-in cost constants");
+  sub->add_option("--validate", o->validate,
+                  "run N front settings (and the recommendation and best built-in setting) on the duct and compare "
+                  "predicted with measured phase error and wall time; the table becomes `validation`")
+      ->check(sphdrp::cli::integer_range(0, 100));
+  sub->add_option("--validate-max-wall", o->validate_max_wall, "largest predicted wall time (s) of a validation run")
+      ->check(sphdrp::cli::positive())
+      ->capture_default_str();
   sub->add_option("--threads", o->threads, "threads for the enumeration (0: all)")
       ->check(sphdrp::cli::integer_range(0, 1024));
   sphdrp::cli::add_output_options(*sub, o->out);
