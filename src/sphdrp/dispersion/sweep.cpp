@@ -1,6 +1,7 @@
 #include "sphdrp/dispersion/sweep.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <mutex>
@@ -177,15 +178,17 @@ SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSetti
       if (!error) error = std::current_exception();
     }
   };
-  // Interleaved blocks balance the cost (which grows with q) across threads.
+  // Blocks of q are handed out on demand, which balances the cost (it grows with q) and lets
+  // the threads that do run take over the blocks of one the machine does not schedule.
+  // Each point depends on its q alone, so the result does not depend on who computes it.
   std::vector<std::thread> pool;
-  const std::size_t block = 64;
-  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> plan(threads);
-  for (std::size_t b = 0, t = 0; b < qs.size(); b += block, t = (t + 1) % threads)
-    plan[t].emplace_back(b, std::min(qs.size(), b + block));
-  for (unsigned t = 1; t < threads; ++t)
-    pool.emplace_back([&, t] { for (auto [a, b] : plan[t]) work(a, b); });
-  for (auto [a, b] : plan[0]) work(a, b);
+  const std::size_t block = 32;
+  std::atomic<std::size_t> next{0};
+  auto drain = [&] {
+    for (std::size_t b; (b = next.fetch_add(block)) < qs.size();) work(b, std::min(qs.size(), b + block));
+  };
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(drain);
+  drain();
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
   result.peaks = find_peaks(result.points, st.min_prominence);
