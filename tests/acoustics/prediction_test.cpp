@@ -99,21 +99,32 @@ TEST(MeasurePhaseSpeed, RecoversTheTheoryFromAPredictedPair) {
 }
 
 TEST(DuctPrediction, TheAnalysisExplainsTheSimulatedError) {
-  // A thin, shorter duct (plane wave: the height does not matter): the error grows with q
-  // (Figure 6) and the prediction accounts for it (issue 4's target).
+  // Table 1 over the paper's four h in a thin, shorter duct (a plane wave: the height does not
+  // matter): the centre error grows strictly with q (Figure 6) and the prediction accounts for
+  // it (issue 4's target); the phase speed measured between two axial probes is the theory's
+  // (to 1e-3 c0 over the band where the spectrum is above 1 % of its peak; the speeds
+  // themselves deviate from c0 by up to 0.11 at q = 4.02).
   double previous = 0.0;
-  for (double q : {1.02, 2.02}) {
+  for (double q : {1.02, 2.02, 3.02, 4.02}) {
     DuctConfig c;
     c.q = q;
     c.length = 3.0;
     c.height = 0.06;
+    c.probes = {{1.5, 0.03}, {0.9, 0.03}, {2.1, 0.03}};
     DuctSolver s(c);
-    const RunResult r = run(s);
+    RunResult r = run(s);
+    // measure_phase_speed uses probes 0 and 1: take the outer pair.
+    std::swap(r.probes[0], r.probes[1]);
+    std::swap(r.probes[1], r.probes[2]);
     const DuctAnalysis a = analyse(s, r);
-    const ProbeMetrics& m = a.metrics.at(0);
+    const ProbeMetrics& m = a.metrics.at(2); // the centre probe
     EXPECT_GT(m.rel_l2_error, previous) << q;
     previous = m.rel_l2_error;
     EXPECT_LE(m.prediction_rel_diff, std::max(0.005, 0.1 * m.rel_l2_error)) << q;
     EXPECT_GT(m.rel_l2_error, 0.01) << q; // a real error to explain
+    ASSERT_FALSE(a.dispersion.empty());
+    EXPECT_NEAR(a.dispersion_distance, 1.2, 1e-12);
+    for (const auto& d : a.dispersion)
+      if (d.weight > 1e-2) EXPECT_TRUE(IsNear(d.c_measured, d.c_theory, 1e-3)) << q << " omega " << d.omega;
   }
 }
