@@ -38,9 +38,8 @@ void register_kernels(CLI::App& app) {
   eval->add_option("--dim", opt->eval.dim, "dimension 1..3")
       ->check(sphdrp::cli::integer_range(1, 3))
       ->capture_default_str();
-  eval->add_option("--at", opt->eval.at, "q values, comma-separated, each finite and >= 0")
+  eval->add_option("--at", opt->eval.at, "q values, comma-separated, each finite and >= 0 (required)")
       ->delimiter(',')
-      ->required()
       ->check(sphdrp::cli::real(">= 0", [](double v) { return v >= 0.0; }));
   sphdrp::cli::add_output_options(*eval, opt->eval_out);
   eval->callback([opt] {

@@ -397,6 +397,7 @@ TEST(CliErrors, ExitTwoWithOneLineNamingTheOptionAndNoFile) {
       {"sweep --dim 3 --lattice square", "--lattice", "cubic"},
       {"kernels eval --kernel cubic --dim 5 --at 1", "--dim", "1..3"},
       {"kernels eval --kernel cubic --at nan", "--at", "finite"},
+      {"kernels eval --kernel cubic", "--at", ">= 0"},
       {"kstar --q 1 --dim 1 --theta 30", "--theta", "0"},
       {"kstar --q 1 --elevation 10", "--elevation", "3D"},
       {"kstar --stencil cd4 --lattice hex", "--stencil", "square"},
