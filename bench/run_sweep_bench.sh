@@ -21,6 +21,7 @@ set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/.." && pwd)"
+command="bench/run_sweep_bench.sh${*:+ $*}"
 rounds=5
 build="$root/build-bench"
 out="$here/results/sweep_results.json"
@@ -80,4 +81,4 @@ done
 cat /proc/loadavg >"$tmp/load_end"
 
 mkdir -p "$(dirname "$out")"
-"$py" "$here/summarise_sweep.py" --dir "$tmp" --rounds "$rounds" --out "$out"
+"$py" "$here/summarise_sweep.py" --dir "$tmp" --rounds "$rounds" --out "$out" --build-dir "$build" --command "$command"

@@ -19,11 +19,12 @@ TARGET_RATIO = 10.0  # issue 2: at least 10x faster than the NumPy baseline
 TARGET_DIFF = 1e-8   # issue 2: identical k*dx to 1e-8 at every q
 
 
-def gbench_times(path, name):
-    """Per-repetition real times (ms) of benchmark `name` in a Google Benchmark JSON file."""
+def gbench_times(path, name, key="real_time"):
+    """Per-repetition times (ms; `key` real_time or cpu_time) of benchmark `name` in a Google
+    Benchmark JSON file."""
     data = json.loads(Path(path).read_text())
     scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
-    return [b["real_time"] * scale[b["time_unit"]] for b in data["benchmarks"]
+    return [b[key] * scale[b["time_unit"]] for b in data["benchmarks"]
             if b.get("run_type") == "iteration" and b["run_name"] == name], data
 
 
@@ -49,23 +50,45 @@ def git_commit(root):
         return "unknown"
 
 
+def build_info(build_dir):
+    """Compiler, build type and flags from a CMake cache."""
+    info = {}
+    try:
+        for line in (Path(build_dir) / "CMakeCache.txt").read_text().splitlines():
+            for key in ("CMAKE_BUILD_TYPE", "CMAKE_CXX_COMPILER", "CMAKE_CXX_FLAGS_RELEASE"):
+                if line.startswith(key + ":"):
+                    info[key] = line.split("=", 1)[1]
+        cxx = info.get("CMAKE_CXX_COMPILER")
+        if cxx:
+            info["version"] = subprocess.run([cxx, "--version"], capture_output=True, text=True).stdout.splitlines()[0]
+    except (OSError, IndexError, TypeError):
+        pass
+    return info
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--dir", required=True)
     ap.add_argument("--rounds", type=int, required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--command", default="bench/run_sweep_bench.sh", help="the driver's command line")
+    ap.add_argument("--build-dir", help="the CMake build of sphdrp_sweep_bench (for its compiler and flags)")
     args = ap.parse_args()
     d = Path(args.dir)
 
     cpp2, cpp1, npd, npt, rounds = [], [], [], [], []
+    cpu1, npcpu, ntcpu = [], [], []  # CPU times: sphdrp on 1 thread, NumPy (single-threaded here)
     context = {}
     for r in range(1, args.rounds + 1):
         t2, data = gbench_times(d / f"cpp_{r}.json", "BM_Sweep/0/real_time")
         t1, _ = gbench_times(d / f"cpp_{r}.json", "BM_Sweep/1/real_time")
+        cpu1 += gbench_times(d / f"cpp_{r}.json", "BM_Sweep/1/real_time", "cpu_time")[0]
         context = data["context"]
         nd = json.loads((d / f"numpy_{r}.json").read_text())
         nt = json.loads((d / f"numpy_tuned_{r}.json").read_text())
         tn, tt = [t * 1e3 for t in nd["times_s"]], [t * 1e3 for t in nt["times_s"]]
+        npcpu += [t * 1e3 for t in nd["cpu_s"]]
+        ntcpu += [t * 1e3 for t in nt["cpu_s"]]
         cpp2 += t2
         cpp1 += t1
         npd += tn
@@ -84,13 +107,14 @@ def main():
     result = {
         "issue": "2 (Performance): 2D square lattice, cubic spline, q = 0.5:0.001:5, criterion abs 0.005, theta 0, "
                  "k*dx refined to 1e-10",
-        "command": "bench/run_sweep_bench.sh --rounds %d" % args.rounds,
+        "command": args.command,
         "machine": {"cpu": cpu_model(), "cores": os.cpu_count(),
                     "load_start": (d / "load_start").read_text().split()[:3],
                     "load_end": (d / "load_end").read_text().split()[:3],
                     "gbench_context": {k: context.get(k) for k in
                                        ("date", "num_cpus", "mhz_per_cpu", "library_build_type")}},
         "git_commit": git_commit(Path(__file__).resolve().parent.parent),
+        "build": build_info(args.build_dir) if args.build_dir else {},
         "q_values": n1["q_values"],
         "sphdrp": {"threads_2_median_ms": s_ms, "threads_1_median_ms": s1_ms,
                    "threads_2_ms": cpp2, "threads_1_ms": cpp1,
@@ -101,6 +125,11 @@ def main():
         "numpy_tuned_malloc": {"median_ms": nt_ms, "times_ms": npt,
                                "env": "as numpy, plus MALLOC_MMAP_THRESHOLD_=1073741824 "
                                       "MALLOC_TRIM_THRESHOLD_=4294967296 MALLOC_TOP_PAD_=268435456"},
+        "cpu_time_1_thread": {"sphdrp_median_ms": med(cpu1), "numpy_median_ms": med(npcpu),
+                              "ratio": med(npcpu) / med(cpu1),
+                              "numpy_tuned_malloc_median_ms": med(ntcpu),
+                              "ratio_tuned_malloc": med(ntcpu) / med(cpu1),
+                              "note": "CPU time of one thread each: less sensitive to other load than wall time"},
         "ratio_numpy_over_sphdrp": n_ms / s_ms,
         "ratio_numpy_tuned_malloc_over_sphdrp": nt_ms / s_ms,
         "rounds": rounds,
@@ -131,6 +160,8 @@ def main():
     print(f"  NumPy, tuned malloc   median {nt_ms:8.3f} ms   ({len(npt)} runs)   ratio {nt_ms / s_ms:6.1f}x"
           f" (per round {min(pert):.1f}-{max(pert):.1f}x)   target >= {TARGET_RATIO:g}x:"
           f" {ok(met['ratio_vs_tuned_malloc'])}")
+    print(f"  CPU time, 1 thread    sphdrp {med(cpu1):.3f} ms; NumPy {med(npcpu):.3f} ms ({med(npcpu) / med(cpu1):.1f}x),"
+          f" tuned malloc {med(ntcpu):.3f} ms ({med(ntcpu) / med(cpu1):.1f}x)")
     print(f"  k*dx agreement        max |diff| {cmp.get('max_abs_diff', float('nan')):.3g} at q ="
           f" {cmp.get('q_at_max', float('nan')):.4g}; {cmp.get('n_over_1e-8', '?')} q differ by > 1e-8"
           f"   target <= 1e-8: {ok(met['agreement'])}")
