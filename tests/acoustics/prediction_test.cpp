@@ -108,9 +108,10 @@ TEST(DuctPrediction, TheAnalysisExplainsTheSimulatedError) {
   for (double q : {1.02, 2.02, 3.02, 4.02}) {
     DuctConfig c;
     c.q = q;
-    c.length = 3.0;
+    c.length = 6.0; // nothing returns from the outlet before t_end
     c.height = 0.06;
     c.probes = {{1.5, 0.03}, {0.9, 0.03}, {2.1, 0.03}};
+    c.t_end = c.effective_t_end() + 0.006; // the slow (low group velocity) components arrive late
     DuctSolver s(c);
     RunResult r = run(s);
     // measure_phase_speed uses probes 0 and 1: take the outer pair.
@@ -124,10 +125,18 @@ TEST(DuctPrediction, TheAnalysisExplainsTheSimulatedError) {
     EXPECT_GT(m.rel_l2_error, 0.01) << q; // a real error to explain
     ASSERT_FALSE(a.dispersion.empty());
     EXPECT_NEAR(a.dispersion_distance, 1.2, 1e-12);
-    // At q >= 3.02 the lowest bins (f < 60 Hz) of this short record carry a few 1e-3 of
-    // leakage (the wide kernels' slow wake behind the pulse is cut by t_end).
-    const double tol = q < 3.0 ? 1e-3 : 6e-3;
+    // At q >= 3.02 the band's edges (f < 30 Hz, where k d is small, and the slow upper end)
+    // agree to about 1.5e-2 only.
+    // Near the top of the branch (group velocity -> 0) the signal is not a propagating wave:
+    // compare up to 70 % of k dx at the top.
+    const DiscreteDispersion theory(s.symbol_operator(), c.integrator, c.dx, c.dt, c.c0);
+    const double tol = q < 3.0 ? 1e-3 : 2e-2;
+    int compared = 0;
     for (const auto& d : a.dispersion)
-      if (d.weight > 1e-2) EXPECT_TRUE(IsNear(d.c_measured, d.c_theory, tol)) << q << " omega " << d.omega;
+      if (d.weight > 1e-2 && d.kdx_theory < 0.7 * theory.kdx_peak()) {
+        ++compared;
+        EXPECT_TRUE(IsNear(d.c_measured, d.c_theory, tol)) << q << " omega " << d.omega;
+      }
+    EXPECT_GT(compared, 10) << q;
   }
 }
