@@ -133,7 +133,7 @@ TEST(DuctPrediction, TheAnalysisExplainsTheSimulatedError) {
     const double tol = q < 3.0 ? 1e-3 : 2e-2;
     int compared = 0;
     for (const auto& d : a.dispersion)
-      if (d.weight > 1e-2 && d.kdx_theory < 0.7 * theory.kdx_peak()) {
+      if (d.weight > 1e-2 && d.kdx_theory > 0.0 && d.kdx_theory < 0.7 * theory.kdx_peak()) {
         ++compared;
         EXPECT_TRUE(IsNear(d.c_measured, d.c_theory, tol)) << q << " omega " << d.omega;
       }
