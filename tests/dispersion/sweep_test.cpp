@@ -67,29 +67,69 @@ TEST(Sweep, DeterministicAcrossThreadCounts) {
 }
 
 TEST(Sweep, PointsEqualSingleDeviatingPoints) {
-  const Kernel k = builtin_kernel("wendland_c2");
-  const Lattice lat(LatticeKind::square);
-  const SweepResult r = sweep(k, lat, small_sweep(2));
-  for (std::size_t i = 0; i < r.points.size(); i += 17) {
-    const SweepPoint& p = r.points[i];
-    EXPECT_TRUE(IsNear(p.q, 0.6 + 0.01 * static_cast<double>(i), 1e-12));
-    const DeviatingPoint d = deviating_point(sph_gradient(k, p.q, lat), {1.0, 0.0, 0.0}, SymbolForm::directional, {});
-    // Equal to the root finder's resolution (a sweep may build the symbol by another route).
-    EXPECT_TRUE(IsNear(p.point.kstar_dx, d.kstar_dx, 1e-9)) << "q = " << p.q;
-    EXPECT_EQ(static_cast<std::size_t>(p.neighbours), lat.neighbours(k.support_radius(p.q)).size()) << "q = " << p.q;
-  }
-  // Every reported peak is a local maximum of the series.
-  for (const SweepPeak& pk : r.peaks) {
-    std::size_t i = 0;
-    while (i < r.points.size() && r.points[i].q != pk.q) ++i;
-    ASSERT_LT(i, r.points.size());
-    if (i > 0) {
-      EXPECT_GT(pk.kstar_dx, r.points[i - 1].point.kstar_dx);
+  // The sweep may take a faster route (a sine series per radius along an axis); every point
+  // must still be the deviating point of the operator built from scratch at that q.
+  struct Config {
+    std::string kernel;
+    LatticeKind kind;
+    Vec3 e;
+    SymbolForm form;
+    Correction correction;
+    Criterion criterion;
+    double tol;
+    bool all_directions;
+  };
+  const Vec3 ex{1.0, 0.0, 0.0};
+  const std::vector<Config> configs = {
+      {"wendland_c2", LatticeKind::square, ex, SymbolForm::directional, Correction::none, Criterion::abs, 0.005, false},
+      {"cubic", LatticeKind::line, ex, SymbolForm::directional, Correction::none, Criterion::phase, 0.01, false},
+      {"quintic", LatticeKind::square, direction_vector(90.0), SymbolForm::directional, Correction::none, Criterion::group, 0.01, false},
+      {"gaussian", LatticeKind::cubic, ex, SymbolForm::directional, Correction::none, Criterion::abs, 0.005, false},
+      {"cubic", LatticeKind::square, direction_vector(45.0), SymbolForm::directional, Correction::none, Criterion::abs, 0.005, false},
+      {"wendland_c6", LatticeKind::hex, ex, SymbolForm::directional, Correction::none, Criterion::abs, 0.005, false},
+      {"cubic", LatticeKind::square, ex, SymbolForm::acoustic, Correction::first_moment, Criterion::phase, 0.005, false},
+      {"cubic", LatticeKind::hex, ex, SymbolForm::directional, Correction::none, Criterion::abs, 0.005, true},
+  };
+  for (const Config& c : configs) {
+    const Kernel k = builtin_kernel(c.kernel);
+    const Lattice lat(c.kind);
+    SweepSettings st = small_sweep(2);
+    st.direction = c.e;
+    st.form = c.form;
+    st.correction = c.correction;
+    st.deviation.criterion = c.criterion;
+    st.deviation.tol = c.tol;
+    st.all_directions = c.all_directions;
+    if (c.all_directions) st.q_step = 0.1;
+    const SweepResult r = sweep(k, lat, st);
+    const std::string ctx = fmt::format("{} {} form {} criterion {}{}", c.kernel, lat.name(), to_string(c.form),
+                                        to_string(c.criterion), c.all_directions ? " all directions" : "");
+    ASSERT_FALSE(r.points.empty()) << ctx;
+    const std::size_t stride = c.all_directions ? 3 : 13;
+    for (std::size_t i = 0; i < r.points.size(); i += stride) {
+      const SweepPoint& p = r.points[i];
+      EXPECT_TRUE(IsNear(p.q, st.q_min + st.q_step * static_cast<double>(i), 1e-12)) << ctx;
+      const GradientOperator op = with_correction(sph_gradient(k, p.q, lat), c.correction);
+      const DeviatingPoint d = c.all_directions ? deviating_point_all_directions(op, lat, c.form, st.deviation).point
+                                                : deviating_point(op, c.e, c.form, st.deviation);
+      // Equal to the root finder's resolution (the symbol's terms may be summed in another order).
+      EXPECT_TRUE(IsNear(p.point.kstar_dx, d.kstar_dx, 1e-9)) << ctx << " q = " << p.q;
+      EXPECT_EQ(p.point.status, d.status) << ctx << " q = " << p.q;
+      EXPECT_EQ(static_cast<std::size_t>(p.neighbours), lat.neighbours(k.support_radius(p.q)).size()) << ctx;
     }
-    if (i + 1 < r.points.size()) {
-      EXPECT_GE(pk.kstar_dx, r.points[i + 1].point.kstar_dx);
+    // Every reported peak is a local maximum of the series.
+    for (const SweepPeak& pk : r.peaks) {
+      std::size_t i = 0;
+      while (i < r.points.size() && r.points[i].q != pk.q) ++i;
+      ASSERT_LT(i, r.points.size()) << ctx;
+      if (i > 0) {
+        EXPECT_GT(pk.kstar_dx, r.points[i - 1].point.kstar_dx) << ctx;
+      }
+      if (i + 1 < r.points.size()) {
+        EXPECT_GE(pk.kstar_dx, r.points[i + 1].point.kstar_dx) << ctx;
+      }
+      EXPECT_GE(pk.prominence, st.min_prominence) << ctx;
     }
-    EXPECT_GE(pk.prominence, small_sweep(1).min_prominence);
   }
 }
 
