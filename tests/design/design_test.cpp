@@ -264,7 +264,10 @@ INSTANTIATE_TEST_SUITE_P(DataKernels, ShippedKernel,
                                            Shipped{"drp_square_abs", 1.5, false},
                                            Shipped{"drp_square_phase", 1.15, false},
                                            Shipped{"drp_line_abs_robust2", 1.2, true},
-                                           Shipped{"drp_square_abs_robust2", 1.2, true}),
+                                           Shipped{"drp_square_abs_robust2", 1.2, true},
+                                           // No issue target for these two (the issue asks what
+                                           // they reach): guards against regressions.
+                                           Shipped{"drp_hex_abs", 1.7, false}, Shipped{"drp_cubic_abs", 1.38, false}),
                          [](const auto& info) { return info.param.name; });
 
 } // namespace

@@ -6,6 +6,7 @@ add_library(sphdrp_design
 )
 add_library(sphdrp::design ALIAS sphdrp_design)
 target_compile_features(sphdrp_design PUBLIC cxx_std_20)
+target_compile_definitions(sphdrp_design PRIVATE SPHDRP_VERSION="${PROJECT_VERSION}")
 # sphdrp::core is PUBLIC (DesignRequest/DesignResult hold its types: Kernel, KernelFile,
 # LatticeKind, Criterion). NLopt is PRIVATE: the nlopt_opt handle lives behind RAII in
 # nlopt_solver.cpp and no NLopt type reaches a header. Eigen is PRIVATE (the KKT and

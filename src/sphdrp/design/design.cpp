@@ -21,6 +21,10 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
+#ifndef SPHDRP_VERSION
+#define SPHDRP_VERSION "unknown"
+#endif
+
 // Safety margin of the surrogate: the sampled criterion is held to tol (1 - margin) so that the
 // continuous criterion, checked afterwards by the core's deviating_point, still holds between
 // samples.
@@ -230,6 +234,7 @@ public:
       std::normal_distribution<double> normal(0.0, 1.0);
       const std::vector<double> p0 = p;
       double best_score = -1.0;
+      Worst best_worst; // the core's measurement of best_p (kept: it is the expensive part)
       detail::RunResult best_run;
       std::vector<double> best_p;
       const int starts = req_.objective == ObjectiveKind::tam_webb ? 1 : req_.starts;
@@ -241,7 +246,8 @@ public:
         evaluations += rr.evaluations;
         std::vector<double> pr(rr.x.begin(), rr.x.begin() + np_);
         const bool feasible = rr.max_violation <= 1e-6;
-        const double sc = feasible ? score(pr) : -1.0;
+        const Worst wr = feasible ? worst_case(pr) : Worst{-1.0, q_, 0.0, 0.0};
+        const double sc = wr.kstar;
         say(fmt::format("design: start {}/{}: NLopt {} {} after {} evaluations, violation {:.2g}, surrogate {:.4f}, measured k*dx = {:.4f} "
                         "({:.1f} s)",
                         s + 1, starts, algorithm, rr.status_name, rr.evaluations, rr.max_violation, rr.x.back(), sc, elapsed()));
@@ -249,6 +255,7 @@ public:
           best_run = rr;
           best_p = pr;
           best_score = feasible ? sc : -1.0;
+          best_worst = wr;
         }
       }
       if (best_run.max_violation > 1e-6)
@@ -265,7 +272,7 @@ public:
         // it joins the sampled sets and the best design is re-optimised from where it stands.
         int added = 0;
         for (int round = 0; round < 4; ++round) {
-          const Worst w = worst_case(p);
+          const Worst w = best_worst;
           const double X = best_run.x.back();
           if (w.kstar >= X - 2e-3) break;
           bool grew = false;
@@ -289,12 +296,14 @@ public:
           const detail::RunResult rr = optimise(p, *eta);
           evaluations += rr.evaluations;
           std::vector<double> pr(rr.x.begin(), rr.x.begin() + np_);
-          const double sc = rr.max_violation <= 1e-6 ? score(pr) : -1.0;
+          const Worst wr = rr.max_violation <= 1e-6 ? worst_case(pr) : Worst{-1.0, q_, 0.0, 0.0};
+          const double sc = wr.kstar;
           say(fmt::format("design: exchange round {}: worst case k*dx {:.4f} at q = {:.6g}, theta = {:.4g} deg; "
                           "re-optimised: NLopt {}, measured k*dx = {:.4f} ({:.1f} s)",
                           round + 1, w.kstar, w.q, w.theta, rr.status_name, sc, elapsed()));
           if (sc > best_score) {
             best_score = sc;
+            best_worst = wr;
             best_run = rr;
             p = pr;
             status = rr.status_name;
@@ -341,7 +350,7 @@ public:
     f.provenance.command = req_.command;
     f.provenance.algorithm = algorithm;
     f.provenance.seed = req_.seed;
-    f.provenance.tool = fmt::format("sphdrp {}", "0.1.0");
+    f.provenance.tool = fmt::format("sphdrp {}", SPHDRP_VERSION);
     f.provenance.elapsed_s = std::round(elapsed() * 1000.0) / 1000.0;
     say(fmt::format("design: done: k*dx = {:.4f} (PPW {:.3f}), max |Ghat| dx = {:.4f}{} in {:.1f} s", f.achieved.kstar_dx,
                     f.achieved.ppw, f.achieved.max_symbol_norm,

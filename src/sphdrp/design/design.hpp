@@ -26,7 +26,12 @@
 //               max X  subject to  |c(X u_i, e_k, q_l)| <= tol (1 - margin)  for all samples,
 //             c the criterion value (abs: kbar - x, phase: kbar/x - 1) on a grid u_i in (0, 1],
 //             over the sampled directions e_k and, with --robust-q, the q samples q_l of the band.
-//             Starts from the swept tam-webb solution; multi-start with seeded perturbations.
+//             Starts from the swept tam-webb solution; multi-start with seeded perturbations;
+//             margin 3 % (15 % with --robust-q: the criterion must hold between the 9 q samples
+//             too). Each start is measured by the core; exchange rounds then add the worst
+//             (q, direction) the measurement finds to the sampled sets and re-optimise.
+//   --robust-q adds D'_j = d2W/dr2(r_j) and the midpoints' w', w'' as variables (with a small
+//             roughness penalty): they set how the weights move when h changes.
 // Constraints: normalisation, smooth decay and zero slope at 0 (built into the spline);
 // consistency (small-k slope exactly 1 at the design q: the first moment sum_j o_jx w_jx = 1);
 // optional w >= 0 (sampled); optional max |Ghat| dx <= L (sampled Brillouin zone).
