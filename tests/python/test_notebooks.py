@@ -57,4 +57,8 @@ def test_notebook_executes(path, tmp_path, sp):
         assert "k*dx = 0.3812" in text  # the library's value for the paper's case
         assert images >= 5
     if path.stem == "design":
-        assert images >= 1
+        assert images >= 1 and "k*dx" in text
+    if path.stem == "duct":
+        # no runs in SPHDRP_DUCT_DIR: the notebook makes small ones with this build's sphdrp
+        assert "run(s) to plot" in text
+        assert images >= 1, text
