@@ -6,7 +6,10 @@
 // A function returns the api::Document as Python objects: the JSON output's members, with the
 // table as a dict of NumPy columns. Numbers are the very doubles the library computed (the CLI
 // prints them with fmt "{}", the shortest round-trip form, so both agree to the last digit);
-// non-finite values become None, as they become null in the JSON output.
+// a non-finite scalar becomes None and a non-finite table cell NaN, where the JSON output has
+// null. `duct` and `design` (when sphdrp::acoustics and sphdrp::design are built) run the
+// same library calls as apps/sphdrp/cmd_duct.cpp and cmd_design.cpp and return the texts those
+// commands write (summary.json, probe CSVs, the kernel file), parsed by python/sphdrp.
 //
 // Errors: std::invalid_argument and std::runtime_error (bad input: option out of range, unknown
 // name, bad kernel file) raise ValueError with the library's one-line message, which is the
