@@ -40,7 +40,7 @@ try:
 except ImportError:
     _build_info = None
 
-__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "duct", "design", "Kernel", "have_core",
+__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "paper", "duct", "design", "Kernel", "have_core",
            "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
@@ -198,6 +198,23 @@ def duct(*, config: str | None = None, kernel: str | None = None, q: float | Non
             tmp.write_text(text)
             tmp.replace(d / name)
     return result
+
+
+def paper(*, out: str | None = None, q_step: float = 0.001, tol: float = 0.005, n: int = 400,
+          threads: int = 0) -> dict:
+    """``sphdrp paper``: the paper's Figures 2-4 and its stated numbers beside the toolkit's.
+    Returns {"values": paper_values.json as a dict, "files": {name: text}}; with ``out`` the
+    files (fig2_curve.csv, ..., report.md) are also written there, each atomically."""
+    raw = _need_core().paper(q_step=q_step, tol=tol, n=n, threads=threads)
+    if out is not None:
+        from pathlib import Path as _Path
+        d = _Path(out)
+        d.mkdir(parents=True, exist_ok=True)
+        for name, text in raw["files"].items():
+            tmp = d / (name + ".tmp")
+            tmp.write_text(text)
+            tmp.replace(d / name)
+    return raw
 
 
 def design(*, dim: int | None = None, lattice: str | None = None, radius: float = 3.1,

@@ -30,6 +30,7 @@
 
 #include "sphdrp/api/analysis.hpp"
 #include "sphdrp/api/document.hpp"
+#include "sphdrp/api/paper.hpp"
 #include "sphdrp/kernels/kernel.hpp"
 
 #ifdef SPHDRP_HAVE_DESIGN
@@ -543,6 +544,32 @@ PYBIND11_MODULE(_core, m) {
       py::arg("min_prominence") = 0.005, py::arg("threads") = 0,
       "`sphdrp sweep`: k*dx against q = h/dx (Figure 4). Table columns q, kstar_dx, ppw, neighbours; "
       "`peaks` lists the local maxima.");
+
+  // ---- paper --------------------------------------------------------------------------------
+  m.def(
+      "paper",
+      [](double q_step, double tol, long long n, long long threads) {
+        // cmd_paper.cpp's checks, in its option order.
+        cli::real("--q-step", q_step, "in (0, 0.5]", q_step > 0.0 && q_step <= 0.5);
+        cli::positive("--tol", tol);
+        cli::integer_range("--n", n, 2, 100000);
+        cli::integer_range("--threads", threads, 0, 1024);
+        sphdrp::api::PaperRequest req;
+        req.q_step = q_step;
+        req.tol = tol;
+        req.curve_n = static_cast<int>(n);
+        req.threads = static_cast<unsigned>(threads);
+        auto out = nogil([&] { return sphdrp::api::paper(req, command_line("paper(...)")); });
+        py::dict files;
+        for (const auto& [name, text] : out.files) files[py::str(name)] = py::str(text);
+        py::dict d;
+        d["values"] = to_python(out.values);
+        d["files"] = files;
+        return d;
+      },
+      py::kw_only(), py::arg("q_step") = 0.001, py::arg("tol") = 0.005, py::arg("n") = 400, py::arg("threads") = 0,
+      "`sphdrp paper`: the paper's Figures 2-4 and stated values beside the toolkit's. Returns paper_values.json "
+      "as `values` and every file's text under `files`.");
 
 #ifdef SPHDRP_HAVE_DESIGN
   // ---- design -------------------------------------------------------------------------------

@@ -308,3 +308,18 @@ def test_import_without_pythonpath():
                        capture_output=True, text=True, cwd="/", timeout=60, env=env)
     assert p.returncode == 0, p.stderr
     assert p.stdout.split()[0] == "True"
+
+
+def test_paper_equals_cli(sp, cli, tmp_path):
+    out = tmp_path / "paper"
+    args = ["paper", "--out", str(out), "--n", "50", "--q-step", "0.01"]
+    run_cli(cli, *args)
+    r = sp.paper(n=50, q_step=0.01)
+    cli_cmd = "sphdrp " + " ".join(args)
+    py_cmd = r["values"]["metadata"]["command_line"]
+    assert sorted(r["files"]) == sorted(p.name for p in out.iterdir())
+    for name, text in r["files"].items():
+        assert (out / name).read_text().replace(cli_cmd, py_cmd) == text, name
+    assert r["values"]["metadata"]["command_line"] == py_cmd
+    with pytest.raises(ValueError, match=r"^--q-step: 1 must be finite and in \(0, 0.5\]$"):
+        sp.paper(q_step=1)
