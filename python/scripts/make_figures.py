@@ -26,7 +26,7 @@ import time
 import traceback
 from pathlib import Path
 
-from _common import sphdrp  # noqa: F401  (finds the package)
+import _common  # noqa: F401  (finds the sphdrp package)
 import sphdrp  # noqa: E402
 from sphdrp import figures  # noqa: E402
 

@@ -25,7 +25,6 @@ Bad arguments raise ValueError with the command line's one-line message
 
 from __future__ import annotations
 
-import math as _math
 from typing import Any
 
 try:

@@ -134,7 +134,7 @@ def fig2(curve: Any, kstar_dx: float | None, *, kernel: str = "cubic", q: float 
         axe.plot(_col(data, "kdx"), _col(data, "abs_error"), color=c, ls=style.LINESTYLES[i % 4])
     ax.set_ylim(0, math.pi)
     ax.set_xlabel("")
-    ax.set_title(f"Figure 2: asymptotic dispersion relation\n"
+    ax.set_title("Figure 2: asymptotic dispersion relation\n"
                  + curve_title(kernel, q, lattice, criterion=criterion, tol=tol))
     ax.legend(loc="upper left")
     # Zoomed error panel: where the criterion fails.

@@ -8,11 +8,9 @@ right, not merely equal.
 
 from __future__ import annotations
 
-import io as _io
 import json
 import math
 import subprocess
-import sys
 
 import numpy as np
 import pytest
