@@ -143,9 +143,10 @@ TEST_P(KernelProperties, IntegralOfWIsOne) {
 }
 
 TEST_P(KernelProperties, IntegralOfGradWIsZero) {
-  // int grad W dV with grad W = W'(r) x/r, evaluated as a Cartesian vector by quadrature in r
-  // and in the angles (nodes not symmetric about the axes' zero crossings of the integrand
-  // in 3D's polar angle, so the cancellation is numerical, not by construction of the nodes).
+  // int grad W dV with grad W = W'(r) x/r, evaluated component by component by quadrature in r
+  // and the angles. For a radial kernel this vanishes by symmetry whatever W' is (and largely by
+  // the symmetry of the nodes too), so it only guards the vector assembly; the half-space test
+  // below is the one that ties W' to W.
   const Kernel k = kernel();
   const int d = dim();
   const double h = 0.37;
