@@ -214,7 +214,7 @@ TEST_P(KernelProperties, FirstMomentIsMinusIdentityUpToTheBoundaryTerm) {
   //   = (S_d/d) R^d W(R^-) - int W dV = (S_d/d) R^d W(R^-) - 1.
   // We assert the exact value INCLUDING the boundary term (S_d/d) R^d W(R^-): zero for the
   // compact polynomial kernels, and for the Gaussian truncated at 3h, (S_d/d) 3^d sigma_d e^-9
-  // = 4.2e-4 (1D), 1.0e-3 (2D), 1.9e-3 (3D), far above the tolerance, so omitting it fails.
+  // = 4.2e-4 (1D), 1.1e-3 (2D), 2.5e-3 (3D), far above the tolerance, so omitting it fails.
   // cubic_eq4 integrates to 1.5, so its moment is -1.5.
   const Kernel k = kernel();
   const int d = dim();
