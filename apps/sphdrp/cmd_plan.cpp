@@ -30,6 +30,7 @@ struct PlanCliOptions {
   std::vector<std::string> kernels;
   std::string kernel_dir;
   std::vector<double> q;
+  std::string correction = "both";
   std::vector<std::string> integrators{"leapfrog", "rk4"};
   std::vector<double> cfl_fractions{0.1, 0.2, 0.3, 0.5, 0.7, 0.9};
   double kdx_min = 0.01;
@@ -159,6 +160,11 @@ sphdrp::api::Document run(PlanCliOptions& o) {
     po.kernels = plan::builtin_choices();
     for (auto& ch : po.kernels) ch.q_values = o.q;
   }
+  if (po.kernels.empty() && o.correction != "both") po.kernels = plan::builtin_choices();
+  if (o.correction != "both") {
+    const Correction keep = parse_correction(o.correction);
+    std::erase_if(po.kernels, [&](const plan::KernelChoice& ch) { return ch.correction != keep; });
+  }
   po.integrators.clear();
   for (const std::string& i : o.integrators) po.integrators.push_back(parse_integrator(i));
   po.cfl_fractions = o.cfl_fractions;
@@ -236,6 +242,10 @@ void register_plan(CLI::App& app) {
   sub->add_option("--q", o->q, "q values for the built-in kernels, comma-separated (default 0.6, 0.65, ..., 2.5)")
       ->delimiter(',')
       ->check(sphdrp::cli::positive());
+  sub->add_option("--correction", o->correction,
+                  "which variants of every kernel to enumerate: none, first-moment or both")
+      ->check(CLI::IsMember({"none", "first-moment", "both"}))
+      ->capture_default_str();
   sub->add_option("--integrators", o->integrators, "leapfrog, rk4 (comma-separated)")
       ->delimiter(',')
       ->check(CLI::IsMember({"leapfrog", "rk4"}))

@@ -8,11 +8,12 @@
 // t_particle (per particle and stage: state updates) and t_pair (per neighbour pair and
 // stage: the two operator products) are calibrated on this machine by timing the duct solver
 // (sphdrp::acoustics::DuctSolver, one thread, assembled operators) at two q values and solving
-// the two equations (calibrate_cost_model). The defaults are such a calibration, measured
-// on 2026-12-12 on the team's 2-core build machine (single thread, 18600 particles,
-// `sphdrp duct --dx 0.01 --q 1.02|3.02 --threads 1`): 69 ns and 584 ns per particle-step at
-// 12 and 112 neighbours, so t_pair = 5.2 ns, t_particle = 7 ns. The machine was shared and
-// loaded while measuring: expect +-30 %.
+// the two equations (calibrate_cost_model, `sphdrp plan --calibrate`). The defaults are the
+// mean of two such calibrations on 2026-12-12 on the team's shared 2-core build machine
+// (18600 particles, 200 steps, cubic spline at q = 1.02 and 3.02: 54-60 ns per particle-step
+// at 12 neighbours, 312-347 ns at 112): t_particle = 24 ns, t_pair = 2.7 ns. An earlier
+// measurement on the same machine under heavier load (`sphdrp duct --dx 0.01 --threads 1`)
+// gave 69 and 584 ns: expect +-40 % with the machine's load.
 
 #include <string>
 
@@ -21,9 +22,9 @@
 namespace sphdrp::plan {
 
 struct CostModel {
-  double t_particle = 7.0e-9; ///< s per particle and stage
-  double t_pair = 5.2e-9;     ///< s per neighbour pair and stage
-  std::string provenance = "default constants (cost_model.hpp): duct solver, 1 thread, measured 2026-12-12";
+  double t_particle = 2.4e-8; ///< s per particle and stage
+  double t_pair = 2.7e-9;     ///< s per neighbour pair and stage
+  std::string provenance = "default constants (cost_model.hpp): duct solver, 1 thread, calibrated 2026-12-12";
 
   /// Seconds per particle-step for `neighbours` neighbours and `integrator`.
   [[nodiscard]] double seconds_per_particle_step(int neighbours, Integrator integrator) const;
