@@ -17,6 +17,8 @@ if __name__ == "__main__":
     p.add_argument("--kernels", default=",".join(SPH_FOR_STENCILS))
     p.add_argument("--stencils", default=",".join(FD_FOR_STENCILS))
     p.add_argument("--q-step", type=float, default=0.01, help="step of the sweep that finds each kernel's best q")
+    p.add_argument("--kernel-dir", default=None,
+                   help="also draw the designed kernels of this directory made for --lattice (e.g. data/kernels)")
     a = p.parse_args()
     sys.exit(run(make_fig_stencils, a.out, lattice=a.lattice, n=a.n, kernels=a.kernels.split(","),
-                 stencils=a.stencils.split(","), q_step=a.q_step))
+                 stencils=a.stencils.split(","), q_step=a.q_step, kernel_dir=a.kernel_dir))

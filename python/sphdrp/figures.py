@@ -305,10 +305,20 @@ def best_q(sp, kernel: str, lattice: str, q_min: float = 0.6, q_max: float = 3.0
 def make_fig_stencils(out: Path, *, lattice: str = "line", n: int = 1500,
                       kernels: Sequence[str] = SPH_FOR_STENCILS,
                       stencils: Sequence[str] = FD_FOR_STENCILS,
-                      q_step: float = 0.01) -> list[Path]:
-    """SPH kernels at their best q beside FD stencils: phase/group velocity error against PPW."""
+                      q_step: float = 0.01, kernel_dir: Path | None = None) -> list[Path]:
+    """SPH kernels at their best q beside FD stencils: phase/group velocity error against PPW.
+    Designed kernels in ``kernel_dir`` made for this lattice are drawn too (at their design q)."""
     sp = _core()
     curves, rows = {}, {"name": [], "q": [], "kstar_dx": [], "ppw": []}
+    designed = []
+    if kernel_dir is not None and Path(kernel_dir).is_dir():
+        for f in sorted(Path(kernel_dir).glob("*.json")):
+            try:
+                k = sp.Kernel(str(f))
+            except ValueError:
+                continue
+            if k.design_lattice == lattice:
+                designed.append((f, k))
     for spec in kernels:
         k, _, qtext = spec.partition("@")
         q = float(qtext) if qtext else best_q(sp, k, lattice, q_step=q_step)
@@ -317,6 +327,12 @@ def make_fig_stencils(out: Path, *, lattice: str = "line", n: int = 1500,
         label = f"{k}, q = {q:g}"
         curves[label] = c
         rows["name"].append(k); rows["q"].append(q)
+        rows["kstar_dx"].append(ks["kstar_dx"]); rows["ppw"].append(ks["ppw"])
+    for f, k in designed:
+        c = sp.curve(kernel=str(f), lattice=lattice, n=n)
+        ks = sp.kstar(kernel=str(f), lattice=lattice)
+        curves[f"{k.name} (designed), q = {k.design_q:g}"] = c
+        rows["name"].append(k.name); rows["q"].append(k.design_q)
         rows["kstar_dx"].append(ks["kstar_dx"]); rows["ppw"].append(ks["ppw"])
     for s in stencils:
         c = sp.curve(stencil=s, lattice=lattice, n=n)

@@ -303,6 +303,7 @@ def fig6(runs: Sequence[Mapping[str, Any]], *, kernel: str = "cubic", probe: int
 
 
 _FD_COLORS = ["#000000", "#56B4E9", "#E69F00", "#882255", "#999933", "#44AA99"]
+_DESIGNED_COLORS = ["#332288", "#117733", "#AA4499", "#DDCC77", "#88CCEE"]
 
 
 def fig_stencils(curves: Mapping[str, Any], *, fd_names: Sequence[str] = (), lattice: str = "line",
@@ -311,21 +312,25 @@ def fig_stencils(curves: Mapping[str, Any], *, fd_names: Sequence[str] = (), lat
     velocity errors |c/c0 - 1| against points per wavelength PPW = 2 pi / (k dx)."""
     fig, axs = style.new_figure(1, 2, figsize=(10.0, 4.4), sharey=True)
     fd = set(fd_names)
-    isph = ifd = 0
+    isph = ifd = ides = 0
     for name, data in curves.items():
         x = _col(data, "kdx")
         ok = x > 0
         ppw = 2 * math.pi / x[ok]
+        lw = 1.4
         if name in fd:
             c, ls = _FD_COLORS[ifd % len(_FD_COLORS)], "--"
             ifd += 1
+        elif "designed" in name:
+            c, ls, lw = _DESIGNED_COLORS[ides % len(_DESIGNED_COLORS)], "-", 2.2
+            ides += 1
         else:
             c, ls = style.color(isph), "-"
             isph += 1
         for ax, col in zip(axs[0], ("phase_velocity", "group_velocity")):
             err = np.abs(_col(data, col)[ok] - 1.0)
             err = np.where(err > 0, err, np.nan)
-            ax.loglog(ppw, err, color=c, ls=ls, label=name)
+            ax.loglog(ppw, err, color=c, ls=ls, lw=lw, label=name)
     for ax, what in zip(axs[0], ("phase", "group")):
         ax.axhline(tol, color=style.REFERENCE_COLOR, lw=0.8, ls=":")
         ax.text(ppw_range[1], tol, f" {tol:g}", va="bottom", ha="right", fontsize=7.5,
@@ -338,9 +343,11 @@ def fig_stencils(curves: Mapping[str, Any], *, fd_names: Sequence[str] = (), lat
         ax.set_xticks(ticks, [str(t) for t in ticks])
         ax.minorticks_off()
     axs[0, 0].set_ylabel(r"$|c/c_0 - 1|$ (relative speed error)")
-    axs[0, 0].legend(loc="lower left", fontsize=7.5, ncols=2)
-    fig.suptitle(f"SPH kernels (solid) and finite-difference stencils (dashed), {lattice} "
-                 "lattice, along x", fontsize=10.5)
+    handles, labels = axs[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncols=4,
+               fontsize=8)
+    fig.suptitle(f"SPH kernels (solid; designed kernels thick) and finite-difference stencils "
+                 f"(dashed), {lattice} lattice, along x", fontsize=10.5)
     return fig
 
 
