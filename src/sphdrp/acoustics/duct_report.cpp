@@ -155,7 +155,7 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
               "(leapfrog), rigid mirror backing"},
       {"leapfrog", "staggered: p at t_n, u at t_n + dt/2; probe u(t_n) = mean of u^{n-1/2}, u^{n+1/2}"},
       {"prediction", "FFT of p_exact at the probe times exp(-i (k_num - omega/c0) d - alpha d), k_num from "
-                     "ModifiedWavenumber along x and the integrator's discrete phase, d = x - x_e"},
+                     "ModifiedWavenumber along x and the integrator's discrete phase, d = x - x_e, x_e the inflow zone's last column"},
       {"window", "t_c - t0 <= t <= t_c + t0, t_c = t0 + x/c0"}};
   j["scene"] = {{"nx", s.nx()},
                 {"ny", s.ny()},

@@ -10,7 +10,7 @@
 //  - arrival_shift = t_peak(p) - t_peak(p_exact), peaks located by a parabola through the
 //    largest sample and its neighbours;
 //  - prediction_rel_diff = ||p - p_predicted|| / ||p_exact|| over the window (prediction.hpp,
-//    distance x - x_e from the inflow zone's edge).
+//    distance x - x_e from the inflow zone's last column).
 // pml_reflection: the largest left-going pressure (p - rho0 c0 u)/2 recorded at any probe,
 // divided by A. For a plane wave, p = rho0 c0 u travelling right and p = -rho0 c0 u left, so
 // this isolates what comes back from the outlet (and the inflow interface's own error) even
@@ -28,7 +28,7 @@
 namespace sphdrp::acoustics {
 
 struct ProbeMetrics {
-  double distance = 0.0;      ///< x - x_e (m)
+  double distance = 0.0;      ///< x - x_e (m), x_e = DuctScene::inflow_edge()
   double window_begin = 0.0, window_end = 0.0;
   double rel_l2_error = 0.0;
   double peak_error = 0.0;

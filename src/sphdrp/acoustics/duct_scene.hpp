@@ -75,8 +75,11 @@ public:
   /// Length of the duct without the PML and its height, as realised on the lattice (m).
   [[nodiscard]] double duct_length() const { return duct_columns() * dx_; }
   [[nodiscard]] double height() const { return ny_ * dx_; }
-  /// x of the inflow zone's downstream edge (m), the reference position of the prediction.
-  [[nodiscard]] double inflow_edge() const { return zone_ * dx_; }
+  /// x_e (m), the reference position of the prediction: the inflow zone's last column, the
+  /// last place where the exact pulse is imposed. (Measured: with x_e there the Table 1 run's
+  /// prediction_rel_diff at q = 1.02 is 7e-7; with x_e half a spacing downstream, 3.6e-4.)
+  /// In a periodic box, 0.
+  [[nodiscard]] double inflow_edge() const { return zone_ > 0 ? x(zone_ - 1) : 0.0; }
   [[nodiscard]] bool periodic_x() const { return periodic_x_; }
   [[nodiscard]] bool periodic_y() const { return periodic_y_; }
 

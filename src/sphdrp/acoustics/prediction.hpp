@@ -6,7 +6,7 @@
 // ModifiedWavenumber along x) and the time integrator (dispersion/time_integrator.hpp):
 //   omega dt = discrete_phase(integrator, nu),   nu = c0 dt kbar(k dx) / dx.
 // The inflow zone imposes the exact pulse, so each frequency omega enters the particles at the
-// zone's edge x_e and travels with the wavenumber k_num(omega) that solves this relation
+// zone's last column x_e and travels with the wavenumber k_num(omega) that solves this relation
 // (the first branch, 0 < k dx < the maximum of kbar); an integrator whose |lambda| < 1 (RK4)
 // also damps it, at the spatial rate gamma / c_g, gamma = -ln|lambda| / dt the temporal rate
 // and c_g = c0 kbar'(k dx) discrete_phase'(nu) the fully discrete group velocity. Frequencies
