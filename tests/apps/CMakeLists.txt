@@ -1,3 +1,7 @@
+# sphdrp::api documents (rendering, round-trip numbers) without the binary.
+sphdrp_add_test(sphdrp_api_document_test SOURCES document_test.cpp LIBS sphdrp::api)
+target_include_directories(sphdrp_api_document_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
 # Tests of the `sphdrp` command line: the built binary is run through SPHDRP_CLI and its
 # output compared with sphdrp::core values computed here, and with REFERENCES.md.
 if(TARGET sphdrp)
