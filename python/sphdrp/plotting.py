@@ -105,10 +105,11 @@ def fig2(curve: Any, kstar_dx: float | None, *, kernel: str = "cubic", q: float 
     """Figure 2: kbar dx against k dx with the line kbar = k and the deviating point.
 
     ``curve`` holds columns kdx, kbar_dx, abs_error; ``extra`` adds curves (e.g. the 1D
-    line) by label. The lower panel shows the criterion's error with its tolerance band.
+    line) by label. The lower panel zooms on the small-k end: the error kbar dx - k dx with
+    the tolerance band, where the deviating point is where a curve leaves the band.
     """
-    fig, axs = style.new_figure(2, 1, figsize=(6.4, 6.0), sharex=True,
-                                gridspec_kw={"height_ratios": [3, 1.3]})
+    fig, axs = style.new_figure(2, 1, figsize=(6.4, 6.4),
+                                gridspec_kw={"height_ratios": [3, 1.5]})
     ax, axe = axs[0, 0], axs[1, 0]
     _curve_axes(ax)
     approx = "" if kstar_exact else r"$\approx$"
@@ -131,9 +132,9 @@ def fig2(curve: Any, kstar_dx: float | None, *, kernel: str = "cubic", q: float 
         if ks:
             _mark_kstar(ax, ks, _interp(data, ks), c,
                         f"$k^*\\Delta x$ = {approx}{ks:.3f} ({label})", marker="s")
+            axe.axvline(ks, color=c, lw=0.8, ls=":")
         axe.plot(_col(data, "kdx"), _col(data, "abs_error"), color=c, ls=style.LINESTYLES[i % 4])
     ax.set_ylim(0, math.pi)
-    ax.set_xlabel("")
     ax.set_title("Figure 2: asymptotic dispersion relation\n"
                  + curve_title(kernel, q, lattice, criterion=criterion, tol=tol))
     ax.legend(loc="upper left")
@@ -143,10 +144,13 @@ def fig2(curve: Any, kstar_dx: float | None, *, kernel: str = "cubic", q: float 
                 label=f"tolerance $\\pm${tol:g}")
     if kstar_dx:
         axe.axvline(kstar_dx, color=style.color(0), lw=0.8, ls=":")
+    if paper_kstar is not None:
+        axe.axvline(paper_kstar, color="black", lw=0.8, ls=":")
     axe.set_ylabel(r"$\bar{k}\Delta x - k\Delta x$ (rad)")
-    axe.set_xlabel(KDX_LABEL)
-    lim = max(4 * tol, 0.05)
-    axe.set_ylim(-lim * 2, lim / 2)
+    axe.set_xlabel(KDX_LABEL + " (zoom)")
+    marks = [v for v in [kstar_dx, paper_kstar, *((extra_kstar or {}).values())] if v]
+    axe.set_xlim(0, min(math.pi, 2.0 * max(marks)) if marks else math.pi / 2)
+    axe.set_ylim(-4 * tol, 2 * tol)
     axe.legend(loc="lower left")
     return fig
 
