@@ -165,20 +165,43 @@ std::string render(const Document& doc, Format format) {
   std::string out;
   switch (format) {
     case Format::json: {
-      Json j = Json::object();
-      j["metadata"] = doc.metadata;
-      for (auto it = doc.fields.begin(); it != doc.fields.end(); ++it) j[it.key()] = it.value();
+      // Written member by member so that a long table is streamed row by row instead of being
+      // built as a JSON value first (a million-row curve would otherwise cost seconds).
+      bool first = true;
+      auto member = [&](const std::string& key, const Json& value) {
+        out += first ? "{\n  " : ",\n  ";
+        first = false;
+        out += Json(key).dump() + ": ";
+        write_json(value, 2, out);
+      };
+      member("metadata", doc.metadata);
+      for (auto it = doc.fields.begin(); it != doc.fields.end(); ++it) member(it.key(), it.value());
       if (!doc.table_name.empty()) {
-        Json rows = Json::array();
-        for (const auto& r : doc.table.rows) {
-          Json o = Json::object();
-          for (std::size_t c = 0; c < doc.table.columns.size() && c < r.size(); ++c) o[doc.table.columns[c]] = r[c];
-          rows.push_back(std::move(o));
+        out += first ? "{\n  " : ",\n  ";
+        first = false;
+        out += Json(doc.table_name).dump() + ": ";
+        if (doc.table.rows.empty()) {
+          out += "[]";
+        } else {
+          std::vector<std::string> keys;
+          for (const auto& c : doc.table.columns) keys.push_back(Json(c).dump() + ": ");
+          out += "[\n";
+          for (std::size_t r = 0; r < doc.table.rows.size(); ++r) {
+            const auto& row = doc.table.rows[r];
+            out += r ? ",\n    {" : "    {";
+            for (std::size_t c = 0; c < keys.size() && c < row.size(); ++c) {
+              if (c) out += ", ";
+              out += keys[c];
+              out += inline_json(row[c]);
+            }
+            out += "}";
+          }
+          out += "\n  ]";
         }
-        j[doc.table_name] = std::move(rows);
       }
-      for (auto it = doc.extra.begin(); it != doc.extra.end(); ++it) j[it.key()] = it.value();
-      return to_json_text(j);
+      for (auto it = doc.extra.begin(); it != doc.extra.end(); ++it) member(it.key(), it.value());
+      out += first ? "{}\n" : "\n}\n";
+      return out;
     }
     case Format::csv: {
       comment_lines("", doc.metadata, out);
