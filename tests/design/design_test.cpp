@@ -268,7 +268,7 @@ INSTANTIATE_TEST_SUITE_P(DataKernels, ShippedKernel,
                                            // No issue target for these two (the issue asks what
                                            // they reach): guards against regressions.
                                            Shipped{"drp_hex_abs", 1.7, false}, Shipped{"drp_cubic_abs", 1.38, false}),
-                         [](const auto& info) { return info.param.name; });
+                         [](const auto& p) { return p.param.name; });
 
 } // namespace
 } // namespace sphdrp
