@@ -172,11 +172,12 @@ def main():
 
     run = lambda: run_sweep(args.q_min, args.q_max, args.q_step, args.tol, args.scan_step, args.block)  # noqa: E731
     q, k, found = run()  # warm-up (and the result compared below)
-    times = []
+    times, cpu = [], []
     for _ in range(args.repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         run()
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
 
     out = {
         "implementation": "numpy",
@@ -190,6 +191,8 @@ def main():
         "times_s": times,
         "median_s": statistics.median(times),
         "min_s": min(times),
+        "cpu_s": cpu,
+        "cpu_median_s": statistics.median(cpu),
         "found": int(found.sum()),
     }
     if args.kstar_out:
