@@ -123,7 +123,9 @@ TEST(DuctPrediction, TheAnalysisExplainsTheSimulatedError) {
     previous = m.rel_l2_error;
     EXPECT_LE(m.prediction_rel_diff, std::max(0.005, 0.1 * m.rel_l2_error)) << q;
     // Much tighter where the support is narrow (measured: 1e-5 and 5e-3 of the error).
-    if (q < 2.5) EXPECT_LE(m.prediction_rel_diff, 0.02 * m.rel_l2_error) << q;
+    if (q < 2.5) {
+      EXPECT_LE(m.prediction_rel_diff, 0.02 * m.rel_l2_error) << q;
+    }
     EXPECT_GT(m.rel_l2_error, 0.01) << q; // a real error to explain
     ASSERT_FALSE(a.dispersion.empty());
     EXPECT_NEAR(a.dispersion_distance, 1.2, 1e-12);
