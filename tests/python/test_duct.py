@@ -56,9 +56,11 @@ def test_duct_physics_is_sane(duct):
     err = r["summary"]["probes"][0]["rel_l2_error"]
     assert 0 < err < 0.2
     pred = np.linalg.norm(p["p"] - p["p_predicted"]) / np.linalg.norm(p["p_exact"])
-    assert pred < err
-    # summary.json measures over the pulse window, here over the whole record: nearly equal.
-    assert r["summary"]["probes"][0]["prediction_rel_diff"] == pytest.approx(pred, rel=1e-2)
+    assert pred < 0.1 * err  # the analysis explains the error (issue 4's target)
+    # summary.json measures over the pulse window, here over the whole record, which holds
+    # the window: the window's difference cannot be larger.
+    window = r["summary"]["probes"][0]["prediction_rel_diff"]
+    assert 0 < window <= pred * (1 + 1e-6)
 
 
 @pytest.mark.parametrize("args,kw", [
