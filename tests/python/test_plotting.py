@@ -168,3 +168,13 @@ def test_read_csv_keeps_metadata_and_exact_doubles(tmp_path):
     assert list(t["name"]) == ["a", "b"]
     with pytest.raises(ValueError, match="missing column"):
         t.require(["phase_velocity"])
+
+
+def test_svg_output_is_reproducible(small_data, tmp_path):
+    # Same data, same SVG bytes (fixed hash salt, no date): committed figures only change
+    # when the data does.
+    t = io.read_csv(small_data / "fig2_curve.csv")
+    a = style.save(plotting.fig2(t, 0.381), tmp_path / "a")
+    b = style.save(plotting.fig2(t, 0.381), tmp_path / "b")
+    assert a[1].read_bytes() == b[1].read_bytes()
+    assert a[0].read_bytes() == b[0].read_bytes()
