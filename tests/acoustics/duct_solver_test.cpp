@@ -220,7 +220,7 @@ std::vector<double> probe_record(double length, int pml_layers, double t_end, do
 TEST(DuctSolver, PmlAbsorbs) {
   // Short duct (2 m + PML) against a duct long enough that nothing returns to the probe at
   // 1.5 m before t_end: their difference is what the outlet reflects.
-  const DuctConfig d;
+  const DuctConfig d{};
   const double t_end = 2.0 * d.source_delay() + (2.0 * 2.6 - 1.5) / d.c0; // the return has passed
   const auto ref = probe_record(6.0, 0, t_end, 1.5);
   const auto pml = probe_record(2.0, 20, t_end, 1.5);
@@ -233,6 +233,17 @@ TEST(DuctSolver, PmlAbsorbs) {
   }
   EXPECT_LT(r_pml, 0.01 * d.amplitude);
   EXPECT_GT(r_hard, 0.5 * d.amplitude);
+  // reference_reflection (sphdrp duct --pml-reference) builds the same comparison itself.
+  DuctConfig c;
+  c.length = 2.0;
+  c.height = 0.06;
+  c.t_end = t_end;
+  c.probes = {{1.5, 0.03}};
+  DuctSolver s(c);
+  const RunResult r = run(s);
+  const ReferenceReflection rr = reference_reflection(c, r);
+  EXPECT_GT(rr.reference_length, 0.5 * (c.c0 * t_end + 1.5));
+  EXPECT_TRUE(IsNear(rr.reflection, r_pml / d.amplitude, 1e-3 * r_pml / d.amplitude + 1e-12));
 }
 
 TEST(DuctSolver, StabilityRefusalAtTheComputedLimit) {

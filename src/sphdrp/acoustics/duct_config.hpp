@@ -70,7 +70,7 @@ struct DuctConfig {
   XBoundary x_boundary = XBoundary::duct;
   YBoundary y_boundary = YBoundary::walls;
 
-  [[nodiscard]] double source_delay() const { return t0 ? *t0 : 4.5 / bandwidth; }
+  [[nodiscard]] double source_delay() const { return t0.value_or(4.5 / bandwidth); }
   /// The probes actually used (the default centre probe when none is given).
   [[nodiscard]] std::vector<ProbePosition> effective_probes() const;
   /// End time actually used.
