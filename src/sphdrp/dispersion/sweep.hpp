@@ -47,7 +47,8 @@ struct SweepResult {
 /// Runs the sweep on `threads` threads; the result does not depend on the thread count.
 [[nodiscard]] SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSettings& settings);
 
-/// Local maxima of kstar(q) whose topographic prominence is at least min_prominence.
+/// Local maxima of kstar(q) whose topographic prominence is at least min_prominence. A maximum
+/// at either end of the sampled range counts as a one-sided peak (widen the range to tell).
 [[nodiscard]] std::vector<SweepPeak> find_peaks(const std::vector<SweepPoint>& points, double min_prominence);
 
 } // namespace sphdrp
