@@ -3,11 +3,14 @@
 // Defaults are Table 1 and the duct documented in sphdrp/acoustics/duct_config.hpp.
 // Writes summary.json, probe_<i>.csv, dispersion_measured.csv (two probes) and optional
 // .vtu/.pvd snapshots into --out, all at the end and atomically (summary.json last).
+// A blow-up (non-finite field or max |p| > --blowup-factor x A) stops the run: the record so far
+// is written with "complete": false in summary.json, one line on stderr, exit status 3.
 
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -81,6 +84,7 @@ void run_duct(DuctOptions& o) {
   if (given("allow-unstable")) c.allow_unstable = f.allow_unstable;
   if (given("rho0")) c.rho0 = f.rho0;
   if (given("c0")) c.c0 = f.c0;
+  if (given("blowup-factor")) c.blowup_factor = f.blowup_factor;
   ac::validate(c);
   check_output_directory(c.out);
 
@@ -129,6 +133,16 @@ void run_duct(DuctOptions& o) {
   for (const auto& fl : files) names.push_back(fl.first);
   files.emplace_back("summary.json", ac::summary_json(solver, result, analysis, names));
   sphdrp::cli::write_files_atomically(c.out, files); // summary.json is renamed in last
+  if (!result.complete) {
+    if (tty && !c.quiet) std::fputs("\n", stderr); // end the progress line
+    std::fputs(fmt::format("sphdrp duct: {}; incomplete outputs (summary.json \"complete\": false, {} of {} steps) in {}\n",
+                           result.stopped_reason, result.steps, result.steps_planned, c.out)
+                   .c_str(),
+               stderr);
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::exit(3); // documented in apps/sphdrp/README.md and `sphdrp duct --help`
+  }
   for (std::size_t i = 0; i < analysis.metrics.size(); ++i)
     say(fmt::format("duct: probe {} at ({:.4g}, {:.4g}) m: rel_l2_error {:.4g}, prediction_rel_diff {:.4g}", i,
                     result.probes[i].x, result.probes[i].y, analysis.metrics[i].rel_l2_error,
@@ -145,7 +159,9 @@ void register_duct(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "duct", "2D linearised-Euler SPH duct (Section 5, Figure 6): a Gaussian pulse between mirror walls into a PML; "
               "per probe rel_l2_error against the exact pulse and prediction_rel_diff against the dispersion "
-              "analysis. Defaults: Table 1 (dx 0.03 m, cubic, q 1.02, dt 4.4e-5 s), duct 6 m x 0.3 m, 20 PML layers");
+              "analysis. Defaults: Table 1 (dx 0.03 m, cubic, q 1.02, dt 4.4e-5 s), duct 6 m x 0.3 m, 20 PML layers. "
+              "Exit status 3: the run blew up (see --blowup-factor); the outputs so far are written, marked "
+              "\"complete\": false");
   auto& c = o->cfg;
   auto add = [&](const char* name, CLI::Option* opt) { o->given.emplace_back(name, opt); return opt; };
   sub->add_option("--config", o->config_file, "TOML file with the same keys (long option names); flags override")
@@ -177,6 +193,10 @@ void register_duct(CLI::App& app) {
   add("allow-unstable", sub->add_flag("--allow-unstable", c.allow_unstable, "run even above the stability limit"));
   add("rho0", sub->add_option("--rho0", c.rho0, "air density (kg/m^3)")->check(sphdrp::cli::positive())->capture_default_str());
   add("c0", sub->add_option("--c0", c.c0, "sound speed (m/s)")->check(sphdrp::cli::positive())->capture_default_str());
+  add("blowup-factor", sub->add_option("--blowup-factor", c.blowup_factor,
+                                       "stop when max |p| exceeds this many times A or a field is non-finite (checked "
+                                       "every 16 steps); > 1")
+                           ->capture_default_str());
   sub->add_flag("--pml-reference", o->pml_reference,
                 "also run a duct long enough that nothing returns before t_end and write pml_reflection_reference "
                 "= max |p - p_ref| / A");

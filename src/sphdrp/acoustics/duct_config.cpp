@@ -84,6 +84,8 @@ void validate(const DuctConfig& c) {
       throw std::invalid_argument(fmt::format("--t0: {} must be finite and >= 0", *c.t0));
   }
   if (c.t_end) require_positive("--t-end", *c.t_end);
+  if (!(c.blowup_factor > 1.0) || !std::isfinite(c.blowup_factor))
+    throw std::invalid_argument(fmt::format("--blowup-factor: {} must be finite and > 1", c.blowup_factor));
   if (c.pml_layers < 0 || c.pml_layers > 10000)
     throw std::invalid_argument(fmt::format("--pml-layers: {} must be in [0, 10000]", c.pml_layers));
   if (c.pml_order < 1 || c.pml_order > 8)
@@ -111,7 +113,7 @@ const std::vector<std::string>& config_keys() {
   static const std::vector<std::string> keys = {
       "kernel", "q", "dx", "dt", "integrator", "length", "height", "pml-layers", "pml-alpha", "pml-order",
       "probe", "t-end", "operator", "threads", "vtk-every", "out", "quiet", "allow-unstable", "rho0", "c0",
-      "amplitude", "bandwidth", "t0"};
+      "amplitude", "bandwidth", "t0", "blowup-factor"};
   return keys;
 }
 
@@ -183,6 +185,7 @@ void apply_table(DuctConfig& c, const toml::table& tbl) {
     else if (key == "amplitude") c.amplitude = toml_number(node, key);
     else if (key == "bandwidth") c.bandwidth = toml_number(node, key);
     else if (key == "t0") c.t0 = toml_number(node, key);
+    else if (key == "blowup-factor") c.blowup_factor = toml_number(node, key);
   }
 }
 

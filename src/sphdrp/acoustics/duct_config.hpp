@@ -62,6 +62,9 @@ struct DuctConfig {
   std::string out = "duct_out"; ///< output directory
   bool quiet = false;
   bool allow_unstable = false;  ///< run even when dt exceeds the computed stability limit
+  /// Blow-up bound: the run stops (incomplete) once max |p| > blowup_factor A or any field value
+  /// is non-finite (checked every blowup_check_interval steps and after the last; duct_solver.hpp).
+  double blowup_factor = 1e3;
   double rho0 = 1.293;          ///< kg/m^3
   double c0 = 340.0;            ///< m/s
   double amplitude = 0.5;       ///< A (Pa)

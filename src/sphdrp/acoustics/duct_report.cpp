@@ -80,7 +80,7 @@ DuctAnalysis analyse(const DuctSolver& solver, const RunResult& run) {
   }
   a.pml_reflection = refl;
   a.pml_return_recorded = covered && !s.periodic_x() && s.pml_columns() > 0;
-  if (run.probes.size() >= 2 && !s.periodic_x()) {
+  if (run.complete && run.probes.size() >= 2 && !s.periodic_x()) { // no phase speed from a blown-up record
     const auto& p1 = run.probes[0];
     const auto& p2 = run.probes[1];
     if (p2.x > p1.x) {
@@ -133,6 +133,7 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
   in["threads"] = c.threads;
   in["vtk_every"] = c.vtk_every;
   in["allow_unstable"] = c.allow_unstable;
+  in["blowup_factor"] = c.blowup_factor;
   in["rho0"] = c.rho0;
   in["c0"] = c.c0;
   json probes_in = json::array();
@@ -165,6 +166,10 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
                 {"height_m", s.height()},
                 {"inflow_edge_m", s.inflow_edge()}};
   j["particles"] = s.size();
+  j["complete"] = run.complete;
+  j["stopped_reason"] = run.complete ? json(nullptr) : json(run.stopped_reason);
+  j["steps_completed"] = run.steps;
+  j["steps_planned"] = run.steps_planned;
   j["steps"] = run.steps;
   j["wall_s"] = run.wall_s;
   j["setup_s"] = run.setup_s;

@@ -55,7 +55,10 @@ struct DuctAnalysis {
 [[nodiscard]] std::string probe_csv(const RunResult& run, const DuctAnalysis& analysis, std::size_t probe);
 /// Columns omega,f_hz,kdx,c_measured,c_theory,weight (speeds as ratios to c0).
 [[nodiscard]] std::string dispersion_csv(const DuctAnalysis& analysis, double dx);
-/// summary.json: inputs, conventions, scene, stability, run figures, source and per-probe metrics.
+/// summary.json: inputs, conventions, scene, stability, run figures, source and per-probe metrics;
+/// "complete" (false after a blow-up, then "stopped_reason" says why and where, else null) and
+/// "steps_completed". An incomplete run's metrics cover the record up to the stop (null when the
+/// pulse window was not reached) and it has no dispersion measurement.
 /// `files` lists the other files written beside it.
 [[nodiscard]] std::string summary_json(const DuctSolver& solver, const RunResult& run, const DuctAnalysis& analysis,
                                        const std::vector<std::string>& files);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 
@@ -249,6 +250,34 @@ double DuctSolver::acoustic_energy() const {
   return e * vol;
 }
 
+std::string DuctSolver::check_blowup() const {
+  const DuctScene& s = *scene_;
+  const double bound = config_.blowup_factor * config_.amplitude;
+  const std::size_t n = p_.size(), pml = s.first_pml();
+  auto where = [&](std::size_t i) {
+    return fmt::format("particle {} (x {:.4g} m, y {:.4g} m)", i, s.x(s.column(i)), s.y(s.row(i)));
+  };
+  double pmax = 0.0;
+  std::size_t imax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = std::abs(p_[i]);
+    // !(a <= inf) is true for NaN: non-finite p, u, v in one branch-free test per particle.
+    if (!(a <= std::numeric_limits<double>::max()) || !std::isfinite(u_[i] + v_[i]) ||
+        (i >= pml && !std::isfinite(py_[i - pml]))) {
+      const char* f = !std::isfinite(p_[i]) ? "p" : !std::isfinite(u_[i]) ? "u" : !std::isfinite(v_[i]) ? "v" : "p_y";
+      return fmt::format("non-finite {} at {}", f, where(i));
+    }
+    if (a > pmax) {
+      pmax = a;
+      imax = i;
+    }
+  }
+  if (pmax > bound)
+    return fmt::format("max |p| = {:.4g} Pa > {:g} x A = {:.4g} Pa at {}", pmax, config_.blowup_factor, bound,
+                       where(imax));
+  return {};
+}
+
 double DuctSolver::bytes_per_step() const {
   const double n = static_cast<double>(scene_->size());
   const int stages = config_.integrator == Integrator::leapfrog ? 1 : 4;
@@ -265,6 +294,7 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
   const long steps = std::max(1L, static_cast<long>(std::ceil(t_end / c.dt - 1e-9)));
   RunResult r;
   r.steps = steps;
+  r.steps_planned = steps;
   for (const auto& pr : c.effective_probes()) {
     ProbeSeries ps;
     ps.requested = pr;
@@ -288,6 +318,17 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
     }
     if (cb.snapshot && c.vtk_every > 0 && n % c.vtk_every == 0) cb.snapshot(solver);
     solver.step();
+    if ((n + 1) % blowup_check_interval == 0 || n + 1 == steps) {
+      const std::string why = solver.check_blowup();
+      if (!why.empty()) {
+        const StabilityReport& st = solver.stability();
+        r.complete = false;
+        r.steps = n + 1;
+        r.stopped_reason = fmt::format("blow-up at step {} (t = {:.6g} s): {}; CFL used {:.6g}, computed limit {:.6g}",
+                                       n + 1, solver.time(), why, st.cfl, st.cfl_limit);
+        break;
+      }
+    }
     if (cb.progress && ((n + 1) % report_every == 0 || n + 1 == steps))
       cb.progress(n + 1, steps, std::chrono::duration<double>(clock::now() - start).count());
   }

@@ -21,6 +21,12 @@
 // Stability: before running, the largest stable CFL number stability_limit_cfl(integrator,
 // max_symbol_norm(op, square lattice)) is computed and a dt above it is refused, the limit in
 // the message, unless allow_unstable is set.
+//
+// Blow-up (issue 6): run() stops when any field value (p, u, v, the PML's p_y) is non-finite
+// or max |p| > blowup_factor A. check_blowup() is one read-only pass over the fields; run()
+// calls it every blowup_check_interval = 16 steps and after the last step, so it costs 1/16 of
+// a pass over (p, u, v) per step, not a pass every step, and a blow-up is seen at most 15 steps
+// late. The record so far is kept and the result marked incomplete (RunResult::complete).
 
 #include <functional>
 #include <memory>
@@ -48,6 +54,9 @@ struct StabilityReport {
 /// Throws std::invalid_argument ("--dt: ...", with the computed limit) when the report is
 /// unstable and config.allow_unstable is false.
 void enforce_stability(const DuctConfig& config, const StabilityReport& report);
+
+/// run() checks for a blow-up after every this many steps (and after the last one).
+inline constexpr long blowup_check_interval = 16;
 
 class DuctSolver {
 public:
@@ -80,6 +89,11 @@ public:
 
   /// Acoustic energy sum_i V (p_i^2 / (2 rho0 c0^2) + rho0 |u_i|^2 / 2) (J per m of depth).
   [[nodiscard]] double acoustic_energy() const;
+
+  /// Empty when every field value is finite and max |p| <= blowup_factor A; otherwise why not,
+  /// e.g. "non-finite u at particle 123 (x 0.3 m, y 0.15 m)" or "max |p| = 612 Pa > 1000 x A =
+  /// 500 Pa at particle 7 (...)". One pass over p, u, v and p_y.
+  [[nodiscard]] std::string check_blowup() const;
 
   /// Bytes the operator and the state updates move per step (for the achieved bandwidth).
   [[nodiscard]] double bytes_per_step() const;
@@ -123,7 +137,12 @@ struct ProbeSeries {
 struct RunResult {
   std::vector<double> t;      ///< t_n = n dt, n = 0 .. steps - 1
   std::vector<ProbeSeries> probes;
-  long steps = 0;
+  long steps = 0;             ///< steps taken (= steps_planned when complete)
+  long steps_planned = 0;     ///< ceil(t_end / dt)
+  bool complete = true;       ///< false: stopped by a blow-up (DuctSolver::check_blowup)
+  /// Empty when complete; else one line "blow-up at step N (t = ... s): <why>; CFL used ...,
+  /// computed limit ...".
+  std::string stopped_reason;
   double wall_s = 0.0;        ///< time stepping only (assembly excluded)
   double setup_s = 0.0;       ///< scene and operator assembly
 };
@@ -135,7 +154,8 @@ struct RunCallbacks {
   std::function<void(const DuctSolver&)> snapshot;
 };
 
-/// Runs the solver to config.effective_t_end(), recording every probe at every step.
+/// Runs the solver to config.effective_t_end(), recording every probe at every step, or until
+/// a blow-up is detected (then complete = false and the record ends at the stop).
 /// The leapfrog's u at t_n is the mean of u^{n-1/2} and u^{n+1/2}.
 [[nodiscard]] RunResult run(DuctSolver& solver, const RunCallbacks& callbacks = {});
 
