@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -279,6 +280,37 @@ TEST(ModifiedWavenumber, DirectionsAndParsing) {
   // A non-unit direction is normalised.
   const ModifiedWavenumber a(op, Vec3{3.0, 0, 0}, SymbolForm::directional);
   EXPECT_TRUE(IsNear(a(1.0), std::sin(1.0), 1e-15));
+}
+
+TEST(ModifiedWavenumber, JetMatchesValueSlopeAndFiniteDifferenceCurvature) {
+  const double d = 1e-4;
+  for (SymbolForm form : {SymbolForm::directional, SymbolForm::acoustic}) {
+    for (LatticeKind kind : all_kinds) {
+      const Vec3 e = kind == LatticeKind::cubic ? direction_vector(20.0, 10.0)
+                                                : direction_vector(kind == LatticeKind::line ? 0.0 : 17.0);
+      const ModifiedWavenumber mw = mw_of("quintic", 1.3, kind, e, form);
+      for (double x : {0.05, 0.4, 1.1, 2.2, 3.0}) {
+        const auto j = mw.jet(x);
+        EXPECT_TRUE(IsNear(j[0], mw.at(x).kbar, 1e-14)) << "x " << x;
+        EXPECT_TRUE(IsNear(j[1], mw.at(x).dkbar, 1e-13)) << "x " << x;
+        const double fd2 = (mw.at(x + d).dkbar - mw.at(x - d).dkbar) / (2 * d);
+        EXPECT_TRUE(IsNear(j[2], fd2, 1e-6)) << "x " << x;
+      }
+    }
+  }
+}
+
+TEST(ModifiedWavenumber, SeriesConstructorEqualsTheOperatorPath) {
+  // The cd4 stencil along x: kbar dx = 2 (2/3 sin x - 1/12 sin 2x).
+  const ModifiedWavenumber from_op(stencil_gradient(stencil("cd4"), Lattice(LatticeKind::line)), direction_vector(0.0),
+                                   SymbolForm::directional);
+  const ModifiedWavenumber from_series({1.0, 2.0}, {4.0 / 3.0, -1.0 / 6.0});
+  for (double x : {1e-8, 0.3, 1.0, 2.5, 3.1}) {
+    EXPECT_TRUE(IsNear(from_series(x), from_op(x), 1e-15)) << "x " << x;
+    EXPECT_TRUE(IsNear(from_series.at(x).dkbar, from_op.at(x).dkbar, 1e-15)) << "x " << x;
+  }
+  EXPECT_THROW(ModifiedWavenumber({1.0, 2.0}, {1.0}), std::invalid_argument);
+  EXPECT_THROW(ModifiedWavenumber({0.0}, {1.0}), std::invalid_argument);
 }
 
 } // namespace
