@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/temp_files.hpp"
 #include "common/test_support.hpp"
 #include "sphdrp/acoustics/duct_report.hpp"
 #include "sphdrp/acoustics/duct_solver.hpp"
@@ -31,6 +32,7 @@ using namespace sphdrp::acoustics;
 using sphdrp::test::Contains;
 using sphdrp::test::invalid_argument_message;
 using sphdrp::test::StartsWith;
+using sphdrp::test::slurp;
 
 namespace {
 
@@ -217,12 +219,6 @@ TEST(DuctBlowup, FactorIsValidated) {
 #ifdef SPHDRP_CLI
 namespace {
 namespace fs = std::filesystem;
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 } // namespace
 
 TEST(DuctBlowupCli, ExitStatus3WithIncompleteOutputs) {

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "common/temp_files.hpp"
 #include "common/test_support.hpp"
 #include "sphdrp/sphdrp.hpp"
 
@@ -26,6 +27,8 @@ using nlohmann::json;
 using sphdrp::test::Contains;
 using sphdrp::test::IsNear;
 using sphdrp::test::StartsWith;
+using sphdrp::test::slurp;
+using sphdrp::test::TempDir;
 
 namespace {
 
@@ -34,29 +37,6 @@ struct CliRun {
   std::string out;
   std::string err;
 };
-
-/// A fresh temporary directory, removed at scope exit.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "sphdrp_cli_test_XXXXXX").string();
-    std::vector<char> buf(t.begin(), t.end());
-    buf.push_back('\0');
-    if (::mkdtemp(buf.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path = buf.data();
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Runs `sphdrp <args>` (args already shell-quoted where needed).
 CliRun run(const std::string& args) {
