@@ -33,6 +33,7 @@ struct DuctOptions {
   std::string config_file;
   std::string integrator = "leapfrog";
   std::string op = "assembled";
+  std::string precision = "double";
   std::vector<std::string> probes;
   double t_end = 0.0;
   bool pml_reference = false;
@@ -77,6 +78,7 @@ void run_duct(DuctOptions& o) {
   }
   if (given("t-end")) c.t_end = o.t_end;
   if (given("operator")) c.op = ac::parse_operator_kind(o.op);
+  if (given("precision")) c.precision = ac::parse_precision(o.precision);
   if (given("threads")) c.threads = f.threads;
   if (given("vtk-every")) c.vtk_every = f.vtk_every;
   if (given("out")) c.out = f.out;
@@ -95,8 +97,9 @@ void run_duct(DuctOptions& o) {
   const auto t_setup = std::chrono::steady_clock::now();
   ac::DuctSolver solver(c);
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
-  say(fmt::format("duct: {} particles ({} x {}), {} operator, {} ({:.3g} s), cfl {:.4g} (limit {:.4g})",
+  say(fmt::format("duct: {} particles ({} x {}), {} operator, {} precision, {} ({:.3g} s), cfl {:.4g} (limit {:.4g})",
                   solver.scene().size(), solver.scene().nx(), solver.scene().ny(), ac::to_string(c.op),
+                  ac::to_string(c.precision),
                   sphdrp::to_string(c.integrator), setup_s, solver.stability().cfl, solver.stability().cfl_limit));
 
   std::vector<std::pair<std::string, std::string>> files;
@@ -185,6 +188,10 @@ void register_duct(CLI::App& app) {
   add("t-end", sub->add_option("--t-end", o->t_end, "end time (s); default 2 t0 + x_probe/c0 + 1/B")->check(sphdrp::cli::positive()));
   add("operator", sub->add_option("--operator", o->op, "assembled (CSR, built once) | naive (per-step pairs, baseline)")
                       ->check(CLI::IsMember({"assembled", "naive"}))->capture_default_str());
+  add("precision", sub->add_option("--precision", o->precision,
+                                   "scalar type of the fields, weights and time stepping: double | single (float; "
+                                   "assembly, exact solution and outputs stay double; assembled operator only)")
+                       ->capture_default_str());
   add("threads", sub->add_option("--threads", c.threads, "threads (0: all)")->check(sphdrp::cli::integer_range(0, 1024))->capture_default_str());
   add("vtk-every", sub->add_option("--vtk-every", c.vtk_every, "write a .vtu snapshot every N steps (0: none)")
                        ->check(sphdrp::cli::integer_range(0, 1000000000))->capture_default_str());

@@ -46,6 +46,25 @@ OperatorKind parse_operator_kind(const std::string& name) {
 
 std::string to_string(OperatorKind k) { return k == OperatorKind::assembled ? "assembled" : "naive"; }
 
+Precision parse_precision(const std::string& name, std::string_view option) {
+  if (name == "double") return Precision::double_precision;
+  if (name == "single") return Precision::single_precision;
+  throw std::invalid_argument(fmt::format("{}: unknown '{}'; valid: double, single", option, name));
+}
+
+std::string to_string(Precision p) { return p == Precision::double_precision ? "double" : "single"; }
+
+DuctConfig closed_box(double length, double height) {
+  DuctConfig c;
+  c.length = length;
+  c.height = height;
+  c.x_boundary = XBoundary::walls;
+  c.y_boundary = YBoundary::walls;
+  c.pml_layers = 0;
+  c.quiet = true;
+  return c;
+}
+
 ProbePosition parse_probe(std::string_view text) {
   const auto comma = text.find(',');
   if (comma == std::string_view::npos || text.find(',', comma + 1) != std::string_view::npos)
@@ -92,6 +111,8 @@ void validate(const DuctConfig& c) {
     throw std::invalid_argument(fmt::format("--pml-order: {} must be in [1, 8]", c.pml_order));
   if (c.vtk_every < 0) throw std::invalid_argument(fmt::format("--vtk-every: {} must be >= 0", c.vtk_every));
   if (c.threads > 1024) throw std::invalid_argument(fmt::format("--threads: {} must be in [0, 1024]", c.threads));
+  if (c.precision == Precision::single_precision && c.op != OperatorKind::assembled)
+    throw std::invalid_argument("--precision: single needs --operator assembled (the naive baseline is double only)");
   if (c.out.empty()) throw std::invalid_argument("--out: the output directory must not be empty");
   const double nx = c.length / c.dx, ny = c.height / c.dx;
   if (nx < 1.0 || ny < 1.0)
@@ -113,7 +134,7 @@ const std::vector<std::string>& config_keys() {
   static const std::vector<std::string> keys = {
       "kernel", "q", "dx", "dt", "integrator", "length", "height", "pml-layers", "pml-alpha", "pml-order",
       "probe", "t-end", "operator", "threads", "vtk-every", "out", "quiet", "allow-unstable", "rho0", "c0",
-      "amplitude", "bandwidth", "t0", "blowup-factor"};
+      "amplitude", "bandwidth", "t0", "blowup-factor", "precision", "closed"};
   return keys;
 }
 
@@ -186,6 +207,16 @@ void apply_table(DuctConfig& c, const toml::table& tbl) {
     else if (key == "bandwidth") c.bandwidth = toml_number(node, key);
     else if (key == "t0") c.t0 = toml_number(node, key);
     else if (key == "blowup-factor") c.blowup_factor = toml_number(node, key);
+    else if (key == "precision") c.precision = parse_precision(toml_string(node, key), "precision");
+    else if (key == "closed") {
+      if (toml_bool(node, key)) {
+        c.x_boundary = XBoundary::walls;
+        c.y_boundary = YBoundary::walls;
+        c.pml_layers = 0;
+      } else if (c.x_boundary == XBoundary::walls) {
+        c.x_boundary = XBoundary::duct;
+      }
+    }
   }
 }
 

@@ -28,10 +28,21 @@ enum class OperatorKind {
 [[nodiscard]] OperatorKind parse_operator_kind(const std::string& name);
 [[nodiscard]] std::string to_string(OperatorKind k);
 
+/// Scalar type of the time stepping (issue 6, "single against double precision").
+/// single: the fields (p, u, v, the PML's p_y), the operator weights and every update are float;
+/// assembly, geometry, the exact pulse, the prediction and the outputs stay double, and probes
+/// record the float values converted to double. Only the assembled operator offers it.
+enum class Precision { double_precision, single_precision };
+/// "double" or "single". Throws std::invalid_argument starting with `option` ("--precision: ...").
+[[nodiscard]] Precision parse_precision(const std::string& name, std::string_view option = "--precision");
+[[nodiscard]] std::string to_string(Precision p);
+
 /// Boundaries of the scene. The duct (inflow zone on the left, PML on the right, mirror walls
 /// above and below) is the paper's scene; the periodic variants exist for the tests
 /// (a plane wave in a periodic box) and are not exposed on the command line.
-enum class XBoundary { duct, periodic };
+/// XBoundary::walls closes the box: mirror walls at x = 0 and x = length too (u odd), no
+/// inflow zone, no PML (issue 6: 10^5 leapfrog steps in a closed box; TOML key `closed`).
+enum class XBoundary { duct, periodic, walls };
 enum class YBoundary { walls, periodic };
 
 /// A requested probe position (m).
@@ -57,6 +68,7 @@ struct DuctConfig {
   std::vector<ProbePosition> probes; ///< empty: the duct's centre (length/2, height/2)
   std::optional<double> t_end;  ///< default: 2 t0 + x_probe_max / c0 + 1/B
   OperatorKind op = OperatorKind::assembled;
+  Precision precision = Precision::double_precision; ///< scalar type of the time stepping
   unsigned threads = 0;         ///< 0: all hardware threads
   int vtk_every = 0;            ///< write a .vtu snapshot every N steps (0: none)
   std::string out = "duct_out"; ///< output directory
@@ -79,6 +91,10 @@ struct DuctConfig {
   /// End time actually used.
   [[nodiscard]] double effective_t_end() const;
 };
+
+/// A closed box (XBoundary::walls, YBoundary::walls) of length x height, at rest: the initial
+/// state is set by the caller (DuctSolver::set_state, e.g. gaussian_bump()).
+[[nodiscard]] DuctConfig closed_box(double length, double height);
 
 /// Checks every value; throws std::invalid_argument whose message starts with the option name
 /// ("--dx: -1 must be finite and > 0"). Probes must lie inside the duct (0 <= x <= length,

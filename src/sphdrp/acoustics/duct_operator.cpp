@@ -186,8 +186,9 @@ void NaiveOperator::build(const double* a, const double* b, bool vector_field, G
     if (s.periodic_x()) {
       if (px < sup) { xs[nxs] = px + lx; su[nxs++] = 1.0; }
       if (px > lx - sup) { xs[nxs] = px - lx; su[nxs++] = 1.0; }
-    } else if (px > lx - sup) {
-      xs[nxs] = 2.0 * lx - px; su[nxs++] = -1.0; // rigid backing behind the PML
+    } else {
+      if (px > lx - sup) { xs[nxs] = 2.0 * lx - px; su[nxs++] = -1.0; } // rigid backing behind the PML
+      if (s.closed() && px < sup) { xs[nxs] = -px; su[nxs++] = -1.0; }  // the closed box's wall at x = 0
     }
     double ys[3]; double sv[3]; int nys = 1;
     ys[0] = py; sv[0] = 1.0;

@@ -130,6 +130,8 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
   in["pml_order"] = c.pml_order;
   in["t_end"] = c.effective_t_end();
   in["operator"] = to_string(c.op);
+  in["precision"] = to_string(c.precision);
+  in["closed"] = c.x_boundary == XBoundary::walls;
   in["threads"] = c.threads;
   in["vtk_every"] = c.vtk_every;
   in["allow_unstable"] = c.allow_unstable;
@@ -166,6 +168,7 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
                 {"height_m", s.height()},
                 {"inflow_edge_m", s.inflow_edge()}};
   j["particles"] = s.size();
+  j["precision"] = to_string(c.precision);
   j["complete"] = run.complete;
   j["stopped_reason"] = run.complete ? json(nullptr) : json(run.stopped_reason);
   j["steps_completed"] = run.steps;

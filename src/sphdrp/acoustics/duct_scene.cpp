@@ -22,9 +22,10 @@ DuctScene::DuctScene(const DuctConfig& c, double support_dx) : dx_(c.dx) {
     throw std::invalid_argument(fmt::format("--q: support {} dx must be finite and > 0", support_dx));
   periodic_x_ = c.x_boundary == XBoundary::periodic;
   periodic_y_ = c.y_boundary == YBoundary::periodic;
+  closed_ = c.x_boundary == XBoundary::walls;
   const long duct = std::lround(c.length / c.dx);
   ny_ = static_cast<int>(std::max(1L, std::lround(c.height / c.dx)));
-  if (periodic_x_) {
+  if (periodic_x_ || closed_) {
     zone_ = 0;
     pml_ = 0;
   } else {
@@ -63,11 +64,12 @@ std::optional<SiteImage> DuctScene::image(long ix, long iy) const {
   if (periodic_x_) {
     ix = ((ix % nx) + nx) % nx;
   } else {
-    if (ix < 0) return std::nullopt;
-    while (ix >= nx) {
-      ix = 2 * nx - 1 - ix;
+    if (ix < 0 && !closed_) return std::nullopt;
+    // Rigid backing behind the PML (and, for a closed box, the wall at x = 0): u odd.
+    while (ix < 0 || ix >= nx) {
+      ix = ix < 0 ? -1 - ix : 2 * nx - 1 - ix;
       im.sign_u = -im.sign_u;
-      if (ix < 0) return std::nullopt;
+      if (ix < 0 && !closed_) return std::nullopt;
     }
   }
   im.index = index(static_cast<int>(ix), static_cast<int>(iy));
@@ -78,6 +80,22 @@ std::size_t DuctScene::nearest(double px, double py) const {
   const int ix = std::clamp(static_cast<int>(std::floor(px / dx_)), 0, nx_ - 1);
   const int iy = std::clamp(static_cast<int>(std::floor(py / dx_)), 0, ny_ - 1);
   return index(ix, iy);
+}
+
+} // namespace sphdrp::acoustics
+
+namespace sphdrp::acoustics {
+
+std::vector<double> gaussian_bump(const DuctScene& s, double amplitude, double xc, double yc, double width) {
+  if (!std::isfinite(amplitude)) throw std::invalid_argument(fmt::format("--amplitude: {} must be finite", amplitude));
+  if (!(width > 0.0) || !std::isfinite(width))
+    throw std::invalid_argument(fmt::format("width: {} must be finite and > 0", width));
+  std::vector<double> p(s.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double ddx = s.x(s.column(i)) - xc, ddy = s.y(s.row(i)) - yc;
+    p[i] = amplitude * std::exp(-(ddx * ddx + ddy * ddy) / (width * width));
+  }
+  return p;
 }
 
 } // namespace sphdrp::acoustics

@@ -17,6 +17,10 @@
 //   (the even/odd extension is periodic with period 2H), so any height works.
 // - Backing at x = nx dx behind the PML: the same mirror in x (u odd).
 // - Periodic variants wrap instead (tests only).
+// - Closed box (XBoundary::walls): mirror walls at x = 0 and x = nx dx as well (u odd), no
+//   inflow zone and no PML; every particle is integrated. The ghosts continue the lattice, so
+//   every particle sees a full lattice neighbourhood: sum_j V_j grad_i W_ij = 0 (Eq. 9), the
+//   gradient of a constant is 0 and the mean pressure (the k = 0 mode) is conserved.
 
 #include <cstddef>
 #include <optional>
@@ -82,6 +86,8 @@ public:
   [[nodiscard]] double inflow_edge() const { return zone_ > 0 ? x(zone_ - 1) : 0.0; }
   [[nodiscard]] bool periodic_x() const { return periodic_x_; }
   [[nodiscard]] bool periodic_y() const { return periodic_y_; }
+  /// Mirror walls on all four sides (XBoundary::walls).
+  [[nodiscard]] bool closed() const { return closed_; }
 
   /// PML damping sigma (1/s) of column ix: sigma_max (xi/L)^m with xi the depth of the
   /// particle into the layer, L = pml dx, sigma_max = alpha c0 / dx; 0 outside the PML.
@@ -98,9 +104,15 @@ public:
 private:
   double dx_;
   int nx_ = 0, ny_ = 0, zone_ = 0, pml_ = 0;
-  bool periodic_x_ = false, periodic_y_ = false;
+  bool periodic_x_ = false, periodic_y_ = false, closed_ = false;
   std::vector<double> sigma_;
 };
+
+/// A Gaussian pressure bump p_i = A exp(-|x_i - x_c|^2 / w^2) at every particle of `scene`
+/// (the closed box's initial condition; u = v = 0 with it). Throws std::invalid_argument
+/// ("--amplitude" / "width") for a non-finite amplitude or a width that is not > 0.
+[[nodiscard]] std::vector<double> gaussian_bump(const DuctScene& scene, double amplitude, double xc, double yc,
+                                                double width);
 
 /// The pulse of a configuration.
 [[nodiscard]] GaussianPulse pulse_of(const DuctConfig& config);

@@ -16,7 +16,12 @@
 // time differencing, f^{n+1} = e^{-sigma dt/2} (e^{-sigma dt/2} f^n + dt RHS), the form used by
 // k-Wave and, for SPH, by the paper's reference 24 (Yang et al., JASA 145 (2019) 204), which is
 // stable for any sigma; RK4 integrates -sigma f as part of the right-hand side
-// (sigma dt <= alpha c0 dt / dx stays well inside RK4's real-axis stability interval).
+// (sigma dt <= alpha c0 dt / dx): a damping past RK4's stability region is refused
+// (rk4_pml_amplification; "--pml-alpha: ...") unless allow_unstable is set.
+//
+// Precision (issue 6): DuctConfig::precision selects the scalar type of the fields, the weights
+// and the updates (detail::FieldStepper<float|double> in duct_solver.cpp); the public interface
+// is double throughout.
 //
 // Stability: before running, the largest stable CFL number stability_limit_cfl(integrator,
 // max_symbol_norm(op, square lattice)) is computed and a dt above it is refused, the limit in
@@ -58,12 +63,32 @@ void enforce_stability(const DuctConfig& config, const StabilityReport& report);
 /// run() checks for a blow-up after every this many steps (and after the last one).
 inline constexpr long blowup_check_interval = 16;
 
+namespace detail {
+/// The fields and the time stepping in one scalar type (float or double): defined in
+/// duct_solver.cpp, type-erased here so that the scalar type stays an implementation detail.
+class FieldStepper;
+} // namespace detail
+
+/// RK4's stability interval on the negative real axis: |1 + z + z^2/2 + z^3/6 + z^4/24| <= 1 for
+/// z in [-2.7853, 0] (Hairer & Wanner, Solving ODEs II, IV.2; computed by bisection).
+[[nodiscard]] double rk4_real_axis_limit();
+
+/// RK4 integrates the PML's -sigma f terms inside the right-hand side (not by ETD), so a damping
+/// with sigma dt past its stability region cannot be integrated. Frozen-coefficient check: for
+/// every PML column, z = -sigma dt + i nu must satisfy |R_rk4(z)| <= 1 for every acoustic nu in
+/// [0, cfl max|Ghat| dx]. Returns the largest |R_rk4(z)| found (<= 1: integrable).
+[[nodiscard]] double rk4_pml_amplification(const DuctConfig& config, const DuctScene& scene, double max_symbol_norm);
+
 class DuctSolver {
 public:
   /// Validates the configuration, resolves the kernel, builds the scene and the operator
-  /// (assembled once), checks the stability limit, and sets the initial state: everything at
-  /// rest, the inflow zone at its exact values.
+  /// (assembled once), checks the stability limit (and, for RK4, the PML damping:
+  /// rk4_pml_amplification), and sets the initial state: everything at rest, the inflow zone at
+  /// its exact values; a closed box starts from gaussian_bump(A, centre, width c0/B).
   explicit DuctSolver(const DuctConfig& config);
+  ~DuctSolver();
+  DuctSolver(DuctSolver&&) noexcept;
+  DuctSolver& operator=(DuctSolver&&) noexcept;
 
   /// One time step of dt.
   void step();
@@ -75,39 +100,53 @@ public:
   [[nodiscard]] const PairOperator& pair_operator() const { return *op_; }
   [[nodiscard]] const StabilityReport& stability() const { return stability_; }
   [[nodiscard]] const GaussianPulse& pulse() const { return pulse_; }
+  [[nodiscard]] Precision precision() const { return config_.precision; }
 
   [[nodiscard]] long steps() const { return steps_; }
   /// t_n = n dt (p's time; for the leapfrog, u and v are at t_n - dt/2).
   [[nodiscard]] double time() const { return static_cast<double>(steps_) * config_.dt; }
-  [[nodiscard]] const std::vector<double>& p() const { return p_; }
-  [[nodiscard]] const std::vector<double>& u() const { return u_; }
-  [[nodiscard]] const std::vector<double>& v() const { return v_; }
+  /// The fields as double. In double precision the state itself; in single precision a copy
+  /// converted from float, refreshed (one pass) on the first call after the state changed: use
+  /// p_at() etc. for a few values per step.
+  [[nodiscard]] const std::vector<double>& p() const;
+  [[nodiscard]] const std::vector<double>& u() const;
+  [[nodiscard]] const std::vector<double>& v() const;
+  /// One value of a field, converted to double.
+  [[nodiscard]] double p_at(std::size_t i) const;
+  [[nodiscard]] double u_at(std::size_t i) const;
+  [[nodiscard]] double v_at(std::size_t i) const;
 
   /// Replaces the state (tests: plane waves). For the leapfrog u and v are u^{n-1/2}.
   /// The PML's split pressure is reset to p_y = 0.
   void set_state(std::vector<double> p, std::vector<double> u, std::vector<double> v);
 
   /// Acoustic energy sum_i V (p_i^2 / (2 rho0 c0^2) + rho0 |u_i|^2 / 2) (J per m of depth).
+  /// For the leapfrog u is u^{n-1/2}: this energy oscillates by O((omega dt)^2) (see below).
   [[nodiscard]] double acoustic_energy() const;
+
+  /// The staggered leapfrog's exactly conserved quadratic invariant (closed box, no zone, no PML):
+  ///   I^n = V/2 sum_i [ (p_i^n)^2 / (rho0 c0^2) + rho0 u_i^{n-1/2} . u_i^{n+1/2} ],
+  ///   u^{n+1/2} = u^{n-1/2} - (dt/rho0) G p^n.
+  /// With D = -G^T (the SPH pair of Eqs. 11-12 with antisymmetric grad_i W_ij; the mirror ghosts
+  /// keep it, duct_operator.hpp) the cross terms of I^{n+1} - I^n cancel exactly:
+  ///   I^n = I^{n+1} = V/2 [ p^n . p^{n+1} / (rho0 c0^2) + rho0 |u^{n+1/2}|^2 ],
+  /// and I is positive definite below the stability limit. Evaluated in double with the double
+  /// operator (one gradient); only meaningful for the leapfrog.
+  [[nodiscard]] double leapfrog_invariant() const;
+
+  /// Mean pressure (1/N) sum_i p_i over every particle (the k = 0 mode), in double.
+  [[nodiscard]] double mean_pressure() const;
 
   /// Empty when every field value is finite and max |p| <= blowup_factor A; otherwise why not,
   /// e.g. "non-finite u at particle 123 (x 0.3 m, y 0.15 m)" or "max |p| = 612 Pa > 1000 x A =
   /// 500 Pa at particle 7 (...)". One pass over p, u, v and p_y.
   [[nodiscard]] std::string check_blowup() const;
 
-  /// Bytes the operator and the state updates move per step (for the achieved bandwidth).
+  /// Bytes the operator and the state updates move per step (for the achieved bandwidth), in the
+  /// stepping's scalar type.
   [[nodiscard]] double bytes_per_step() const;
 
 private:
-  void impose_zone_pressure(std::vector<double>& p, double t) const;
-  void impose_zone_velocity(std::vector<double>& u, std::vector<double>& v, double t) const;
-  void step_leapfrog();
-  void step_rk4();
-  /// RK4 right-hand side at stage state (p, py, u, v) into (kp, kpy, ku, kv).
-  void rhs(const std::vector<double>& p, const std::vector<double>& py, const std::vector<double>& u,
-           const std::vector<double>& v, std::vector<double>& kp, std::vector<double>& kpy, std::vector<double>& ku,
-           std::vector<double>& kv);
-
   DuctConfig config_;
   Kernel kernel_;
   GradientOperator symbol_op_;
@@ -115,15 +154,8 @@ private:
   std::unique_ptr<PairOperator> op_;
   StabilityReport stability_;
   GaussianPulse pulse_;
-  int threads_ = 1;
-  bool parallel_ = false; ///< OpenMP only for >= 32768 particles
   long steps_ = 0;
-  std::vector<double> p_, u_, v_;
-  std::vector<double> py_;        ///< split pressure p_y of the PML particles (index - first_pml)
-  std::vector<double> half_decay_; ///< e^{-sigma dt/2} per column
-  std::vector<double> gx_, gy_, divx_, divy_;
-  // RK4 work arrays
-  std::vector<double> p0_, py0_, u0_, v0_, ps_, pys_, us_, vs_, kp_, kpy_, ku_, kv_, ap_, apy_, au_, av_;
+  std::unique_ptr<detail::FieldStepper> fields_;
 };
 
 /// One probe's record.
