@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <complex>
 #include <cstdint>
 #include <type_traits>
 #include <limits>
@@ -68,19 +67,10 @@ double rk4_real_axis_limit() {
   return lo;
 }
 
-double rk4_pml_amplification(const DuctConfig& c, const DuctScene& s, double max_symbol_norm) {
-  const double nu_max = c.c0 * c.dt / c.dx * max_symbol_norm;
-  double worst = 0.0;
-  constexpr int samples = 64;
-  for (int ix = s.nx() - s.pml_columns(); ix < s.nx(); ++ix) {
-    const double x = -s.sigma(ix) * c.dt;
-    for (int k = 0; k <= samples; ++k) {
-      const std::complex<double> z(x, nu_max * k / samples);
-      const std::complex<double> r = 1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0)));
-      worst = std::max(worst, std::abs(r));
-    }
-  }
-  return worst;
+double max_pml_sigma_dt(const DuctConfig& c, const DuctScene& s) {
+  double m = 0.0;
+  for (int ix = s.nx() - s.pml_columns(); ix < s.nx(); ++ix) m = std::max(m, s.sigma(ix) * c.dt);
+  return m;
 }
 
 namespace detail {
@@ -431,17 +421,13 @@ DuctSolver::DuctSolver(const DuctConfig& config)
   stability_ = stability_report(config_, symbol_op_);
   enforce_stability(config_, stability_);
   scene_ = std::make_unique<DuctScene>(config_, kernel_.support_factor() * config_.q);
-  if (config_.integrator == Integrator::rk4 && scene_->pml_columns() > 0 && !config_.allow_unstable) {
-    const double amp = rk4_pml_amplification(config_, *scene_, stability_.max_symbol_norm);
-    if (amp > 1.0 + 1e-12) {
-      double sigma_dt = 0.0;
-      for (int ix = 0; ix < scene_->nx(); ++ix) sigma_dt = std::max(sigma_dt, scene_->sigma(ix) * config_.dt);
+  if (config_.integrator == Integrator::rk4 && !config_.allow_unstable) {
+    const double sigma_dt = max_pml_sigma_dt(config_, *scene_), limit = rk4_real_axis_limit();
+    if (sigma_dt > limit)
       throw std::invalid_argument(fmt::format(
-          "--pml-alpha: {:g} gives sigma dt up to {:.4g}; RK4 cannot integrate it at dt {:.6g} s (|R(-sigma dt + i nu)| "
-          "= {:.6g} > 1, real-axis limit {:.4f}); use the leapfrog (ETD), a smaller --pml-alpha or --dt, or "
-          "--allow-unstable",
-          config_.pml_alpha, sigma_dt, config_.dt, amp, rk4_real_axis_limit()));
-    }
+          "--pml-alpha: {:g} gives sigma dt up to {:.4g} > {:.4f}, RK4's real-axis stability limit, at dt {:.6g} s; use "
+          "the leapfrog (exponential time differencing), --pml-alpha <= {:.4g}, or --allow-unstable",
+          config_.pml_alpha, sigma_dt, limit, config_.dt, config_.pml_alpha * limit / sigma_dt));
   }
   op_ = make_operator(config_.op, *scene_, kernel_, config_.q, symbol_op_, config_.threads);
   pulse_ = pulse_of(config_);

@@ -16,8 +16,8 @@
 // time differencing, f^{n+1} = e^{-sigma dt/2} (e^{-sigma dt/2} f^n + dt RHS), the form used by
 // k-Wave and, for SPH, by the paper's reference 24 (Yang et al., JASA 145 (2019) 204), which is
 // stable for any sigma; RK4 integrates -sigma f as part of the right-hand side
-// (sigma dt <= alpha c0 dt / dx): a damping past RK4's stability region is refused
-// (rk4_pml_amplification; "--pml-alpha: ...") unless allow_unstable is set.
+// (sigma dt <= alpha c0 dt / dx): a damping past RK4's real-axis stability interval is refused
+// (max_pml_sigma_dt; "--pml-alpha: ...") unless allow_unstable is set.
 //
 // Precision (issue 6): DuctConfig::precision selects the scalar type of the fields, the weights
 // and the updates (detail::FieldStepper<float|double> in duct_solver.cpp); the public interface
@@ -73,17 +73,20 @@ class FieldStepper;
 /// z in [-2.7853, 0] (Hairer & Wanner, Solving ODEs II, IV.2; computed by bisection).
 [[nodiscard]] double rk4_real_axis_limit();
 
-/// RK4 integrates the PML's -sigma f terms inside the right-hand side (not by ETD), so a damping
-/// with sigma dt past its stability region cannot be integrated. Frozen-coefficient check: for
-/// every PML column, z = -sigma dt + i nu must satisfy |R_rk4(z)| <= 1 for every acoustic nu in
-/// [0, cfl max|Ghat| dx]. Returns the largest |R_rk4(z)| found (<= 1: integrable).
-[[nodiscard]] double rk4_pml_amplification(const DuctConfig& config, const DuctScene& scene, double max_symbol_norm);
+/// The largest sigma dt over the scene's PML columns. RK4 integrates the PML's -sigma f terms
+/// inside the right-hand side (not by ETD): a column with sigma dt > rk4_real_axis_limit() has a
+/// mode with |R_rk4| > 1 and grows. Measured on the default duct (CFL 0.499, 20 layers, m = 3):
+/// alpha 6.0 (sigma dt 2.773) runs 0.3 s bounded, alpha 6.2 (2.866) blows up after 1120 steps
+/// (README); the acoustic part (|nu| <= 0.52) does not move the threshold measurably.
+/// The solver refuses sigma dt > rk4_real_axis_limit() for RK4 ("--pml-alpha: ...") unless
+/// allow_unstable is set.
+[[nodiscard]] double max_pml_sigma_dt(const DuctConfig& config, const DuctScene& scene);
 
 class DuctSolver {
 public:
   /// Validates the configuration, resolves the kernel, builds the scene and the operator
   /// (assembled once), checks the stability limit (and, for RK4, the PML damping:
-  /// rk4_pml_amplification), and sets the initial state: everything at rest, the inflow zone at
+  /// max_pml_sigma_dt), and sets the initial state: everything at rest, the inflow zone at
   /// its exact values; a closed box starts from gaussian_bump(A, centre, width c0/B).
   explicit DuctSolver(const DuctConfig& config);
   ~DuctSolver();
