@@ -2,6 +2,8 @@
 // linearised Euler system on about 10^6 particles (cubic spline, q = 1.02, Table 1's dx and
 // dt; a 30 m x 30 m duct: 980 + 20 PML columns x 1000 rows), with
 //   BM_DuctStep/assembled  the weights V_j grad_i W_ij assembled once into CSR,
+//   BM_DuctStep/assembled_single  the same in single precision (float fields, weights and
+//                          updates; DuctConfig::precision, issue 6),
 //   BM_DuctStep/naive      the baseline of a moving-particle code: ghosts, cell lists and
 //                          every pair's kernel derivative rebuilt at every step,
 //   BM_Triad               a STREAM-style triad a = b + s c on three 2^25-double arrays,
@@ -29,8 +31,9 @@ namespace {
 
 namespace ac = sphdrp::acoustics;
 
-ac::DuctConfig bench_config(ac::OperatorKind op, unsigned threads) {
+ac::DuctConfig bench_config(ac::OperatorKind op, unsigned threads, ac::Precision precision) {
   ac::DuctConfig c;
+  c.precision = precision;
   c.length = 29.4;
   c.height = 30.0;
   c.pml_layers = 20;
@@ -42,6 +45,7 @@ ac::DuctConfig bench_config(ac::OperatorKind op, unsigned threads) {
 struct Results {
   std::map<std::string, double> step_s;   // per-step seconds by operator
   double assembled_gb_s = 0.0;
+  double single_gb_s = 0.0;
   double triad_gb_s = 0.0;
   double particles = 0.0;
 };
@@ -50,10 +54,10 @@ Results& results() {
   return r;
 }
 
-void BM_DuctStep(benchmark::State& state, ac::OperatorKind op) {
+void BM_DuctStep(benchmark::State& state, ac::OperatorKind op, ac::Precision precision) {
   const auto threads = static_cast<unsigned>(state.range(0));
   const auto t0 = std::chrono::steady_clock::now();
-  ac::DuctSolver solver(bench_config(op, threads));
+  ac::DuctSolver solver(bench_config(op, threads, precision));
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Run into the pulse so that the arithmetic is on non-zero data.
   for (auto _ : state) solver.step();
@@ -101,7 +105,10 @@ public:
       const double per_iter = r.GetAdjustedRealTime() * 1e-9 *
                               (r.time_unit == benchmark::kMillisecond ? 1e6 : r.time_unit == benchmark::kMicrosecond ? 1e3 : 1.0);
       auto gb = r.counters.find("GB_per_s");
-      if (name.find("BM_DuctStep/assembled") == 0) {
+      if (name.find("BM_DuctStep/assembled_single") == 0) {
+        results().step_s["assembled_single"] = per_iter;
+        if (gb != r.counters.end()) results().single_gb_s = gb->second.value;
+      } else if (name.find("BM_DuctStep/assembled") == 0) {
         results().step_s["assembled"] = per_iter;
         if (gb != r.counters.end()) results().assembled_gb_s = gb->second.value;
       } else if (name.find("BM_DuctStep/naive") == 0) {
@@ -116,9 +123,11 @@ public:
 
 } // namespace
 
-BENCHMARK_CAPTURE(BM_DuctStep, assembled, ac::OperatorKind::assembled)
+BENCHMARK_CAPTURE(BM_DuctStep, assembled, ac::OperatorKind::assembled, ac::Precision::double_precision)
     ->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
-BENCHMARK_CAPTURE(BM_DuctStep, naive, ac::OperatorKind::naive)
+BENCHMARK_CAPTURE(BM_DuctStep, assembled_single, ac::OperatorKind::assembled, ac::Precision::single_precision)
+    ->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK_CAPTURE(BM_DuctStep, naive, ac::OperatorKind::naive, ac::Precision::double_precision)
     ->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 BENCHMARK(BM_Triad)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
 
@@ -132,6 +141,12 @@ int main(int argc, char** argv) {
                                     "{:.4g} s/step: speed-up {:.1f}x",
                                     r.particles, r.step_s.at("assembled"), r.particles / r.step_s.at("assembled"),
                                     r.step_s.at("naive"), r.step_s.at("naive") / r.step_s.at("assembled"))
+                            .c_str());
+  if (r.step_s.count("assembled") && r.step_s.count("assembled_single"))
+    std::printf("%s\n", fmt::format("duct: single precision {:.4g} s/step ({:.3g} GB/s), double {:.4g} s/step: "
+                                    "single {:.2f}x faster",
+                                    r.step_s.at("assembled_single"), r.single_gb_s, r.step_s.at("assembled"),
+                                    r.step_s.at("assembled") / r.step_s.at("assembled_single"))
                             .c_str());
   if (r.assembled_gb_s > 0.0 && r.triad_gb_s > 0.0)
     std::printf("%s\n", fmt::format("duct: assembled operator moves {:.3g} GB/s, triad {:.3g} GB/s: {:.0f} % of STREAM",

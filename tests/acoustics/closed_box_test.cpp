@@ -202,3 +202,16 @@ TEST(ClosedBox, SinglePrecisionInvariantDriftsLikeFloatRoundOff) {
   EXPECT_GT(d.overall, 1e-9); // float, not double: far above double's 1e-14
   EXPECT_LT(d.mean_p_drift, 20000 * 0x1p-24 * d.max_p0);
 }
+
+TEST(ClosedBox, TomlKeyClosesTheBox) {
+  DuctConfig c;
+  apply_toml_text(c, "closed = true\nlength = 0.6\nheight = 0.6\n");
+  EXPECT_EQ(c.x_boundary, XBoundary::walls);
+  EXPECT_EQ(c.y_boundary, YBoundary::walls);
+  EXPECT_EQ(c.pml_layers, 0);
+  DuctSolver s(c);
+  EXPECT_TRUE(s.scene().closed());
+  EXPECT_GT(s.mean_pressure(), 0.0); // the default bump
+  apply_toml_text(c, "closed = false\n");
+  EXPECT_EQ(c.x_boundary, XBoundary::duct);
+}

@@ -85,6 +85,22 @@ TEST(DuctCli, ConfigFileWithFlagsOverriding) {
   EXPECT_DOUBLE_EQ(s["inputs"]["t_end"].get<double>(), 0.002); // the file
 }
 
+TEST(DuctCli, SinglePrecisionRecordedAndCloseToDouble) {
+  TempDir tmp;
+  const fs::path cfg = tmp.path / "single.toml";
+  std::ofstream(cfg) << "precision = \"single\"\n";
+  const fs::path out_s = tmp.path / "single", out_d = tmp.path / "double";
+  ASSERT_EQ(duct(fmt::format("{} --config {} --out {}", small, cfg.string(), out_s.string()), tmp).status, 0);
+  ASSERT_EQ(duct(fmt::format("{} --precision double --out {}", small, out_d.string()), tmp).status, 0);
+  const json s = json::parse(slurp(out_s / "summary.json")), d = json::parse(slurp(out_d / "summary.json"));
+  EXPECT_EQ(s["precision"], "single");
+  EXPECT_EQ(s["inputs"]["precision"], "single");
+  EXPECT_EQ(d["precision"], "double");
+  const double es = s["probes"][0]["rel_l2_error"].get<double>(), ed = d["probes"][0]["rel_l2_error"].get<double>();
+  EXPECT_NE(es, ed);                       // a different computation ...
+  EXPECT_NEAR(es, ed, 1e-4 * ed + 1e-6);   // ... to float round-off (precision_test.cpp derives the bound)
+}
+
 TEST(DuctCli, BadInputIsOneLineExitTwoAndNoOutput) {
   TempDir tmp;
   const fs::path out = tmp.path / "never";
@@ -102,6 +118,9 @@ TEST(DuctCli, BadInputIsOneLineExitTwoAndNoOutput) {
       {"--dx 0", "sphdrp duct: --dx"},
       {"--dx -0.01", "sphdrp duct: --dx"},
       {"--dt 1e-3", "sphdrp duct: --dt:"},
+      {"--precision quad", "sphdrp duct: --precision: unknown 'quad'; valid: double, single"},
+      {"--precision single --operator naive", "sphdrp duct: --precision: single needs --operator assembled"},
+      {"--integrator rk4 --pml-alpha 50", "sphdrp duct: --pml-alpha: 50 gives sigma dt up to"},
   };
   for (const auto& c : cases) {
     const CliRun r = duct(fmt::format("{} {} --out {}", small, c.args, out.string()), tmp);
