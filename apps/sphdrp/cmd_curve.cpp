@@ -21,12 +21,12 @@ void register_curve(CLI::App& app) {
   opt->op.add(*sub);
   auto* kdx = sub->add_option("--kdx", opt->req.kdx, "explicit k dx values, comma-separated, each in (0, pi]")
                   ->delimiter(',')
-                  ->check(sphdrp::cli::kdx_range());
+                  ->check(sphdrp::cli::number("in (0, pi]"));
   auto* n = sub->add_option("--n", opt->req.n, "number of samples k dx = i X/N, i = 1..N (1..10000000)")
-                ->check(sphdrp::cli::integer_range(1, 10000000))
+                ->check(sphdrp::cli::integer("an integer in 1..10000000"))
                 ->capture_default_str();
   auto* xmax = sub->add_option("--kdx-max", opt->req.kdx_max, "X, the largest k dx of the grid, in (0, pi]; default pi")
-                   ->check(sphdrp::cli::kdx_range());
+                   ->check(sphdrp::cli::number("in (0, pi]"));
   kdx->excludes(n);
   kdx->excludes(xmax);
   sphdrp::cli::add_output_options(*sub, opt->out);

@@ -36,11 +36,11 @@ void register_kernels(CLI::App& app) {
       "eval", "evaluate a normalised kernel at h = 1: columns q, w = sigma_d w(q), dwdq = dW/dr");
   eval->add_option("--kernel", opt->eval.kernel, "kernel name or kernel file *.json")->capture_default_str();
   eval->add_option("--dim", opt->eval.dim, "dimension 1..3")
-      ->check(sphdrp::cli::integer_range(1, 3))
+      ->check(sphdrp::cli::integer("an integer in 1..3"))
       ->capture_default_str();
   eval->add_option("--at", opt->eval.at, "q values, comma-separated, each finite and >= 0 (required)")
       ->delimiter(',')
-      ->check(sphdrp::cli::real(">= 0", [](double v) { return v >= 0.0; }));
+      ->check(sphdrp::cli::number(">= 0"));
   sphdrp::cli::add_output_options(*eval, opt->eval_out);
   eval->callback([opt] {
     const auto samples = sphdrp::api::kernel_eval(opt->eval);

@@ -22,13 +22,12 @@ void register_kstar(CLI::App& app) {
   opt->op.add(*sub);
   sub->add_option("--criterion", opt->req.criterion,
                   "abs: |kbar dx - k dx| <= tol (Tam & Webb); phase: |kbar/k - 1| <= tol; group: |d kbar/dk - 1| <= tol")
-      ->check(CLI::IsMember({"abs", "phase", "group"}))
       ->capture_default_str();
   sub->add_option("--tol", opt->req.tol, "tolerance of the criterion, finite > 0")
-      ->check(sphdrp::cli::positive())
+      ->check(sphdrp::cli::number("> 0"))
       ->capture_default_str();
   sub->add_option("--kdx-max", opt->req.kdx_max, "end of the search, in (0, pi]; default pi (Nyquist)")
-      ->check(sphdrp::cli::kdx_range());
+      ->check(sphdrp::cli::number("in (0, pi]"));
   auto* all = sub->add_flag("--all-directions", opt->req.all_directions,
                             "minimum of k*dx over all wave directions (the lattice's symmetry sector, refined); "
                             "theta_deg then reports the minimising direction");

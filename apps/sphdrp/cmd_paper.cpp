@@ -24,16 +24,16 @@ void register_paper(CLI::App& app) {
                                      "directory inside it, then renamed in)")
       ->capture_default_str();
   sub->add_option("--q-step", opt->req.q_step, "Figure 4 sweep step, in (0, 0.5]")
-      ->check(sphdrp::cli::real("in (0, 0.5]", [](double v) { return v > 0.0 && v <= 0.5; }))
+      ->check(sphdrp::cli::number("in (0, 0.5]"))
       ->capture_default_str();
   sub->add_option("--tol", opt->req.tol, "abs criterion tolerance, finite > 0")
-      ->check(sphdrp::cli::positive())
+      ->check(sphdrp::cli::number("> 0"))
       ->capture_default_str();
   sub->add_option("--n", opt->req.curve_n, "samples per curve (k dx = i pi / n), 2..100000")
-      ->check(sphdrp::cli::integer_range(2, 100000))
+      ->check(sphdrp::cli::integer("an integer in 2..100000"))
       ->capture_default_str();
   sub->add_option("--threads", opt->req.threads, "sweep threads, 0 = all cores")
-      ->check(sphdrp::cli::integer_range(0, 1024))
+      ->check(sphdrp::cli::integer("an integer in 0..1024"))
       ->capture_default_str();
   sub->callback([opt] {
     const sphdrp::api::PaperOutput result = sphdrp::api::paper(opt->req, sphdrp::cli::command_line());

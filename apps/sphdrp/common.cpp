@@ -1,6 +1,7 @@
 #include "common.hpp"
 
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -196,41 +197,68 @@ CLI::Validator integer_range(long long lo, long long hi) {
       range);
 }
 
+CLI::Validator number(std::string range) {
+  return CLI::Validator(
+      [range](std::string& s) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        (void)std::strtod(s.c_str(), &end);
+        if (s.empty() || end == s.c_str() || *end != '\0') return fmt::format("'{}' is not a number; valid: {}", s, range);
+        return std::string();
+      },
+      range);
+}
+
+CLI::Validator integer(std::string range) {
+  return CLI::Validator(
+      [range](std::string& s) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long long v = std::strtoll(s.c_str(), &end, 10);
+        if (s.empty() || end == s.c_str() || *end != '\0' || errno == ERANGE || v < INT_MIN || v > INT_MAX)
+          return fmt::format("'{}' is not an integer; valid: {}", s, range);
+        return std::string();
+      },
+      range);
+}
+
+void OperatorOptions::set_default_form(const std::string& form) {
+  req_.form = form;
+  if (form_opt_) form_opt_->default_str(form);
+}
+
 void OperatorOptions::add(CLI::App& sub, bool with_stencil, bool with_theta) {
-  auto* kernel = sub.add_option("--kernel", req_.kernel,
+  sub.add_option("--kernel", req_.kernel,
                                 "kernel: cubic, quintic, wendland_c2, wendland_c4, wendland_c6, gaussian, cubic_eq4 "
                                 "(the paper's literal Eq. 4), or a kernel file *.json; default cubic");
   q_opt_ = sub.add_option("--q", q_, "q = h/dx, finite > 0; required for built-in kernels, default for a kernel "
                                      "file: its design q")
-               ->check(positive());
+               ->check(number("> 0"));
   dim_opt_ = sub.add_option("--dim", dim_, "dimension 1..3; default 2, or the dimension of --lattice")
-                 ->check(integer_range(1, 3));
+                 ->check(integer("an integer in 1..3"));
   lattice_opt_ = sub.add_option("--lattice", lattice_,
                                 "lattice: line (1D), square or hex (2D), cubic (3D); default line|square|cubic by --dim");
   if (with_stencil) {
-    auto* st = sub.add_option("--stencil", req_.stencil,
+    sub.add_option("--stencil", req_.stencil,
                               "finite-difference stencil instead of a kernel: cd2, cd4, cd6, cd8, cd10, drp_tw1993, "
-                              "drp_tam7, drp_tam9, bb_fdo9p, bb_fdo11p, bb_fdo13p (line, square, cubic lattices)");
-    st->excludes(kernel);
-    st->excludes(q_opt_);
+                              "drp_tam7, drp_tam9, bb_fdo9p, bb_fdo11p, bb_fdo13p (line, square, cubic lattices); "
+                              "excludes --kernel and --q");
   }
   if (with_theta) {
     theta_opt_ = sub.add_option("--theta", req_.theta_deg,
                                 "wave direction: azimuth in degrees from the x axis, finite; 0 on the line")
-                     ->check(finite_angle())
+                     ->check(number("(an angle in degrees)"))
                      ->capture_default_str();
     sub.add_option("--elevation", req_.elevation_deg, "wave direction: elevation in degrees above the xy-plane (3D only)")
-        ->check(finite_angle())
+        ->check(number("(an angle in degrees)"))
         ->capture_default_str();
   }
-  sub.add_option("--form", req_.form,
+  form_opt_ = sub.add_option("--form", req_.form,
                  "directional: kbar = e.Ghat(k) (Eq. 20 itself); acoustic: kbar = |Ghat(k)| (the dispersion of "
                  "the linearised Euler system, Eqs. 11-13)")
-      ->check(CLI::IsMember({"directional", "acoustic"}))
       ->capture_default_str();
   sub.add_option("--correction", req_.correction,
                  "none, or first-moment: the gradient times M^-1, M = sum_j V_j (x_j - x_i) (x) grad W (Bonet & Lok)")
-      ->check(CLI::IsMember({"none", "first-moment"}))
       ->capture_default_str();
 }
 

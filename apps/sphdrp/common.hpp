@@ -56,9 +56,16 @@ void write_files_atomically(const std::string& dir, const std::vector<std::pair<
 [[nodiscard]] CLI::Validator kdx_range();
 /// An integer in [lo, hi].
 [[nodiscard]] CLI::Validator integer_range(long long lo, long long hi);
+/// Pure parsing: any double (nan and inf too); `range` is named in the message only. For
+/// options whose range sphdrp::api checks, so that the CLI and Python share one check.
+[[nodiscard]] CLI::Validator number(std::string range);
+/// Pure parsing: an integer; `range` ("an integer in 1..3") is named in the message only.
+[[nodiscard]] CLI::Validator integer(std::string range);
 
 /// Operator selection (--kernel | --stencil, --q, --dim, --lattice, --theta, --elevation,
-/// --form, --correction), bound to an api::OperatorRequest when the subcommand runs.
+/// --form, --correction), bound to an api::OperatorRequest when the subcommand runs. The
+/// options are only parsed here; their ranges, names and exclusions are checked by
+/// api::check_values and api::check_exclusions (called by api::resolve).
 class OperatorOptions {
 public:
   /// with_stencil: whether --stencil is offered; with_theta: whether --theta/--elevation are.
@@ -66,6 +73,8 @@ public:
   /// The request, with the optional values set only where given.
   [[nodiscard]] api::OperatorRequest request() const;
   [[nodiscard]] CLI::Option* theta_option() const { return theta_opt_; }
+  /// The default of --form for this subcommand (call after add()).
+  void set_default_form(const std::string& form);
 
 private:
   api::OperatorRequest req_;
@@ -76,6 +85,7 @@ private:
   CLI::Option* dim_opt_ = nullptr;
   CLI::Option* lattice_opt_ = nullptr;
   CLI::Option* theta_opt_ = nullptr;
+  CLI::Option* form_opt_ = nullptr;
 };
 
 /// The help text's shared description of the conventions.

@@ -15,6 +15,7 @@
 // name, bad kernel file) raise ValueError with the library's one-line message, which is the
 // line the CLI prints after "sphdrp <subcommand>: ". The computation runs without the GIL.
 
+#include <array>
 #include <cmath>
 #include <chrono>
 #include <functional>
@@ -31,6 +32,8 @@
 #include "sphdrp/api/analysis.hpp"
 #include "sphdrp/api/document.hpp"
 #include "sphdrp/api/paper.hpp"
+#include "sphdrp/api/plan.hpp"
+#include "sphdrp/api/stability.hpp"
 #include "sphdrp/kernels/kernel.hpp"
 
 #ifdef SPHDRP_HAVE_DESIGN
@@ -123,27 +126,22 @@ template <class F> auto nogil(F&& f) {
   return f();
 }
 
-// ---- The command line's own option checks -----------------------------------------------------
-// apps/sphdrp parses options with CLI11 and checks some of them there (validators, IsMember,
-// excludes) before sphdrp::api sees the request; those messages differ from the api's. These
-// functions give the same lines, in the order CLI11 reports them (validators in the order the
-// options are defined, then exclusions). tests/python/test_bindings.py compares every message
-// with the command line's, so a drift between the two is caught.
+// ---- The option checks of `sphdrp design` and `sphdrp duct` -----------------------------------
+// apps/sphdrp/cmd_design.cpp and cmd_duct.cpp check some options in CLI11 validators (ranges,
+// IsMember) before sphdrp::design / sphdrp::acoustics see them; until those checks move into
+// the libraries, these functions give the same lines, in the order CLI11 reports them.
+// kernels, curve, kstar, sweep, paper, stability and plan have no such copy: sphdrp::api
+// checks every option of theirs, for the CLI and for Python alike.
+// tests/python/test_bindings.py compares every message with the command line's.
 namespace cli {
 
 std::string num(double v) { return fmt::format("{}", v); }
 
-/// sphdrp::cli::positive(), real(">= 0"), kdx_range(): "{opt}: {v} must be finite and <range>".
+/// sphdrp::cli::positive(), real(): "{opt}: {v} must be finite and <range>".
 void real(const char* opt, double v, const char* range, bool ok) {
   if (!std::isfinite(v) || !ok) throw std::invalid_argument(fmt::format("{}: {} must be finite and {}", opt, num(v), range));
 }
 void positive(const char* opt, double v) { real(opt, v, "> 0", v > 0.0); }
-void non_negative(const char* opt, double v) { real(opt, v, ">= 0", v >= 0.0); }
-void kdx_range(const char* opt, double v) { real(opt, v, "in (0, pi]", v > 0.0 && v <= kPi); }
-/// sphdrp::cli::finite_angle().
-void angle(const char* opt, double v) {
-  if (!std::isfinite(v)) throw std::invalid_argument(fmt::format("{}: {} must be finite (an angle in degrees)", opt, num(v)));
-}
 /// sphdrp::cli::integer_range(lo, hi).
 void integer_range(const char* opt, long long v, long long lo, long long hi) {
   if (v < lo || v > hi) throw std::invalid_argument(fmt::format("{}: {} is outside {}..{}", opt, v, lo, hi));
@@ -156,26 +154,6 @@ void member(const char* opt, const std::string& v, std::initializer_list<const c
     list += (list.empty() ? "" : ",") + std::string(x);
   }
   throw std::invalid_argument(fmt::format("{}: {} not in {{{}}}", opt, v, list));
-}
-/// CLI11's Option::excludes: the option defined first is named first.
-void excludes(bool first_given, const char* first, bool second_given, const char* second) {
-  if (first_given && second_given) throw std::invalid_argument(fmt::format("{} excludes {}", first, second));
-}
-
-/// OperatorOptions::add (common.cpp): --q, --dim, --theta, --elevation, --form, --correction.
-void operator_options(std::optional<double> q, std::optional<int> dim, std::optional<double> theta, double elevation,
-                      const std::string& form, const std::string& correction) {
-  if (q) positive("--q", *q);
-  if (dim) integer_range("--dim", *dim, 1, 3);
-  if (theta) angle("--theta", *theta);
-  angle("--elevation", elevation);
-  member("--form", form, {"directional", "acoustic"});
-  member("--correction", correction, {"none", "first-moment"});
-}
-void operator_exclusions(const std::optional<std::string>& kernel, std::optional<double> q,
-                         const std::optional<std::string>& stencil) {
-  excludes(kernel.has_value(), "--kernel", stencil.has_value(), "--stencil");
-  excludes(q.has_value(), "--q", stencil.has_value(), "--stencil");
 }
 
 } // namespace cli
@@ -426,8 +404,6 @@ PYBIND11_MODULE(_core, m) {
         req.kernel = kernel;
         req.dim = dim;
         req.at = at;
-        cli::integer_range("--dim", dim, 1, 3);
-        for (double q : at) cli::non_negative("--at", q);
         auto samples = nogil([&] { return sphdrp::api::kernel_eval(req); });
         return to_python(sphdrp::api::kernel_eval_document(req, samples, command_line("kernels_eval(...)")));
       },
@@ -441,22 +417,14 @@ PYBIND11_MODULE(_core, m) {
       [](const std::optional<std::string>& kernel, const std::optional<std::string>& stencil, std::optional<double> q,
          std::optional<int> dim, const std::optional<std::string>& lattice, std::optional<double> theta,
          double elevation, const std::string& form, const std::string& correction,
-         const std::optional<std::vector<double>>& kdx, std::optional<long long> n, std::optional<double> kdx_max) {
-        cli::operator_options(q, dim, theta, elevation, form, correction);
-        if (kdx)
-          for (double x : *kdx) cli::kdx_range("--kdx", x);
-        if (n) cli::integer_range("--n", *n, 1, 10000000);
-        if (kdx_max) cli::kdx_range("--kdx-max", *kdx_max);
-        cli::operator_exclusions(kernel, q, stencil);
-        cli::excludes(kdx.has_value(), "--kdx", n.has_value(), "--n");
-        cli::excludes(kdx.has_value(), "--kdx", kdx_max.has_value(), "--kdx-max");
+         const std::optional<std::vector<double>>& kdx, std::optional<int> n, std::optional<double> kdx_max) {
         sphdrp::api::CurveRequest req;
         req.op = operator_request(kernel, stencil, q, dim, lattice, theta, elevation, form, correction);
         if (kdx) {
           req.kdx = *kdx;
           if (req.kdx.empty()) throw std::invalid_argument("--kdx: needs at least one value in (0, pi]");
         }
-        if (n) req.n = static_cast<int>(*n);
+        if (n) req.n = *n;
         if (kdx_max) req.kdx_max = *kdx_max;
         auto r = nogil([&] { return sphdrp::api::curve(req); });
         return to_python(sphdrp::api::curve_document(r, command_line("curve(...)")));
@@ -475,12 +443,6 @@ PYBIND11_MODULE(_core, m) {
          std::optional<int> dim, const std::optional<std::string>& lattice, std::optional<double> theta,
          double elevation, const std::string& form, const std::string& correction, const std::string& criterion,
          double tol, bool all_directions, std::optional<double> kdx_max) {
-        cli::operator_options(q, dim, theta, elevation, form, correction);
-        cli::member("--criterion", criterion, {"abs", "phase", "group"});
-        cli::positive("--tol", tol);
-        if (kdx_max) cli::kdx_range("--kdx-max", *kdx_max);
-        cli::operator_exclusions(kernel, q, stencil);
-        cli::excludes(theta.has_value(), "--theta", all_directions, "--all-directions");
         sphdrp::api::KstarRequest req;
         req.op = operator_request(kernel, stencil, q, dim, lattice, theta, elevation, form, correction);
         req.criterion = criterion;
@@ -503,21 +465,7 @@ PYBIND11_MODULE(_core, m) {
       [](const std::string& kernel, std::optional<int> dim, const std::optional<std::string>& lattice,
          std::optional<double> theta, double elevation, bool all_directions, const std::string& form,
          const std::string& correction, const std::string& criterion, double tol, double q_min, double q_max,
-         double q_step, double min_prominence, long long threads) {
-        // cmd_sweep.cpp's checks, in its option order.
-        if (dim) cli::integer_range("--dim", *dim, 1, 3);
-        if (theta) cli::angle("--theta", *theta);
-        cli::angle("--elevation", elevation);
-        cli::member("--form", form, {"directional", "acoustic"});
-        cli::member("--correction", correction, {"none", "first-moment"});
-        cli::member("--criterion", criterion, {"abs", "phase", "group"});
-        cli::positive("--tol", tol);
-        cli::positive("--q-min", q_min);
-        cli::positive("--q-max", q_max);
-        cli::positive("--q-step", q_step);
-        cli::non_negative("--min-prominence", min_prominence);
-        cli::integer_range("--threads", threads, 0, 1024);
-        cli::excludes(theta.has_value(), "--theta", all_directions, "--all-directions");
+         double q_step, double min_prominence, int threads) {
         sphdrp::api::SweepRequest req;
         req.kernel = kernel;
         req.dim = dim;
@@ -533,7 +481,7 @@ PYBIND11_MODULE(_core, m) {
         req.q_max = q_max;
         req.q_step = q_step;
         req.min_prominence = min_prominence;
-        req.threads = static_cast<unsigned>(threads);
+        req.threads = threads;
         auto s = nogil([&] { return sphdrp::api::run_sweep(req); });
         return to_python(sphdrp::api::sweep_document(s, command_line("sweep(...)")));
       },
@@ -545,20 +493,105 @@ PYBIND11_MODULE(_core, m) {
       "`sphdrp sweep`: k*dx against q = h/dx (Figure 4). Table columns q, kstar_dx, ppw, neighbours; "
       "`peaks` lists the local maxima.");
 
+  // ---- stability ----------------------------------------------------------------------------
+  m.def(
+      "stability",
+      [](const std::optional<std::string>& kernel, const std::optional<std::string>& stencil, std::optional<double> q,
+         std::optional<int> dim, const std::optional<std::string>& lattice, std::optional<double> theta,
+         double elevation, const std::string& form, const std::string& correction, const std::string& integrator,
+         const std::vector<double>& cfl, const std::optional<std::vector<double>>& cfl_fraction,
+         const std::vector<double>& kdx, std::optional<int> n, std::optional<double> kdx_max,
+         std::optional<double> q_min, std::optional<double> q_max, std::optional<double> q_step,
+         std::optional<double> c0, std::optional<double> dx) {
+        sphdrp::api::StabilityRequest req;
+        req.op = operator_request(kernel, stencil, q, dim, lattice, theta, elevation, form, correction);
+        req.integrator = integrator;
+        req.cfl = cfl;
+        req.cfl_fraction = cfl_fraction;
+        req.kdx = kdx;
+        req.n = n;
+        req.kdx_max = kdx_max;
+        req.q_min = q_min;
+        req.q_max = q_max;
+        req.q_step = q_step;
+        req.c0 = c0;
+        req.dx = dx;
+        auto doc = nogil([&] { return sphdrp::api::stability(req, command_line("stability(...)")); });
+        return to_python(doc);
+      },
+      py::kw_only(), py::arg("kernel") = py::none(), py::arg("stencil") = py::none(), py::arg("q") = py::none(),
+      py::arg("dim") = py::none(), py::arg("lattice") = py::none(), py::arg("theta") = py::none(),
+      py::arg("elevation") = 0.0, py::arg("form") = "acoustic", py::arg("correction") = "none",
+      py::arg("integrator") = "all", py::arg("cfl") = std::vector<double>{}, py::arg("cfl_fraction") = py::none(),
+      py::arg("kdx") = std::vector<double>{}, py::arg("n") = py::none(), py::arg("kdx_max") = py::none(),
+      py::arg("q_min") = py::none(), py::arg("q_max") = py::none(), py::arg("q_step") = py::none(),
+      py::arg("c0") = py::none(), py::arg("dx") = py::none(),
+      "`sphdrp stability`: the exact CFL limits and the fully discrete dispersion table `points` (or, with "
+      "q_min/q_max/q_step, the table `limits` against q).");
+
+  // ---- plan ---------------------------------------------------------------------------------
+  m.def(
+      "plan",
+      [](std::optional<double> fmax, double c0, std::optional<double> distance, std::optional<double> max_phase_error,
+         std::optional<int> dim, const std::optional<std::string>& lattice, const std::vector<std::string>& kernels,
+         const std::string& kernel_dir, const std::vector<double>& q, const std::string& correction,
+         const std::vector<std::string>& integrators, const std::vector<double>& cfl_fractions,
+         std::optional<double> length, double width, double depth, std::optional<double> time_span,
+         const std::array<double, 3>& direction, double kdx_min, int samples, bool calibrate,
+         std::optional<double> cost_t_particle, std::optional<double> cost_t_pair, int validate,
+         double validate_max_wall, int threads) {
+        sphdrp::api::PlanRequest req;
+        req.fmax = fmax;
+        req.c0 = c0;
+        req.distance = distance;
+        req.max_phase_error = max_phase_error;
+        req.dim = dim;
+        req.lattice = lattice;
+        req.length = length;
+        req.width = width;
+        req.depth = depth;
+        req.time_span = time_span;
+        req.direction = direction;
+        req.kernels = kernels;
+        req.kernel_dir = kernel_dir;
+        req.q = q;
+        req.correction = correction;
+        req.integrators = integrators;
+        req.cfl_fractions = cfl_fractions;
+        req.kdx_min = kdx_min;
+        req.samples = samples;
+        req.calibrate = calibrate;
+        req.cost_t_particle = cost_t_particle;
+        req.cost_t_pair = cost_t_pair;
+        req.threads = threads;
+        req.validate = validate;
+        req.validate_max_wall = validate_max_wall;
+        auto doc = nogil([&] { return sphdrp::api::plan(req, command_line("plan(...)")); });
+        return to_python(doc);
+      },
+      py::kw_only(), py::arg("fmax") = py::none(), py::arg("c0") = 340.0, py::arg("distance") = py::none(),
+      py::arg("max_phase_error") = py::none(), py::arg("dim") = py::none(), py::arg("lattice") = py::none(),
+      py::arg("kernels") = std::vector<std::string>{}, py::arg("kernel_dir") = "",
+      py::arg("q") = std::vector<double>{}, py::arg("correction") = "both",
+      py::arg("integrators") = std::vector<std::string>{"leapfrog", "rk4"},
+      py::arg("cfl_fractions") = std::vector<double>{0.1, 0.2, 0.3, 0.5, 0.7, 0.9}, py::arg("length") = py::none(),
+      py::arg("width") = 0.3, py::arg("depth") = 0.3, py::arg("time_span") = py::none(),
+      py::arg("direction") = std::array<double, 3>{1.0, 0.0, 0.0}, py::arg("kdx_min") = 0.01,
+      py::arg("samples") = 160, py::arg("calibrate") = false, py::arg("cost_t_particle") = py::none(),
+      py::arg("cost_t_pair") = py::none(), py::arg("validate") = 0, py::arg("validate_max_wall") = 120.0,
+      py::arg("threads") = 0,
+      "`sphdrp plan`: the cheapest setting meeting max_phase_error, the Pareto front (table `front`, or with "
+      "validate > 0 the table `validation` and the member `front`), best_builtin, speedup_vs_builtin, infeasible.");
+
   // ---- paper --------------------------------------------------------------------------------
   m.def(
       "paper",
-      [](double q_step, double tol, long long n, long long threads) {
-        // cmd_paper.cpp's checks, in its option order.
-        cli::real("--q-step", q_step, "in (0, 0.5]", q_step > 0.0 && q_step <= 0.5);
-        cli::positive("--tol", tol);
-        cli::integer_range("--n", n, 2, 100000);
-        cli::integer_range("--threads", threads, 0, 1024);
+      [](double q_step, double tol, int n, int threads) {
         sphdrp::api::PaperRequest req;
         req.q_step = q_step;
         req.tol = tol;
-        req.curve_n = static_cast<int>(n);
-        req.threads = static_cast<unsigned>(threads);
+        req.curve_n = n;
+        req.threads = threads;
         auto out = nogil([&] { return sphdrp::api::paper(req, command_line("paper(...)")); });
         py::dict files;
         for (const auto& [name, text] : out.files) files[py::str(name)] = py::str(text);

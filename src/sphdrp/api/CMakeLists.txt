@@ -4,6 +4,8 @@ add_library(sphdrp_api
   analysis.cpp
   document.cpp
   paper.cpp
+  plan.cpp
+  stability.cpp
 )
 add_library(sphdrp::api ALIAS sphdrp_api)
 target_compile_features(sphdrp_api PUBLIC cxx_std_20)
@@ -11,6 +13,8 @@ target_compile_definitions(sphdrp_api PRIVATE SPHDRP_VERSION="${PROJECT_VERSION}
 # sphdrp::core is PUBLIC (requests and results hold its types); nlohmann_json is PUBLIC
 # (Document is an nlohmann::ordered_json value, header-only); fmt is PRIVATE (formatting
 # happens inside the .cpp files).
+# sphdrp::plan is PRIVATE: plan.cpp runs the planner, and PlanRequest holds plain values, so no
+# plan type reaches an api header. No cycle: sphdrp::plan depends on core and acoustics only.
 target_link_libraries(sphdrp_api
   PUBLIC sphdrp::core nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt sphdrp_warnings)
+  PRIVATE sphdrp::plan fmt::fmt sphdrp_warnings)

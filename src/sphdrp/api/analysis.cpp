@@ -24,7 +24,7 @@ std::string dims_of_lattice_kind(int dim) {
 }
 
 void check_angle(const char* name, double deg) {
-  if (!std::isfinite(deg)) throw std::invalid_argument(fmt::format("{}: {} must be a finite angle in degrees", name, deg));
+  if (!std::isfinite(deg)) throw std::invalid_argument(fmt::format("{}: {} must be finite (an angle in degrees)", name, deg));
 }
 
 std::string form_text(SymbolForm f) {
@@ -69,11 +69,25 @@ Json ResolvedOperator::fields() const {
   return f;
 }
 
-ResolvedOperator resolve(const OperatorRequest& req) {
-  if (!req.stencil.empty() && !req.kernel.empty())
-    throw std::invalid_argument("--stencil: excludes --kernel; select either a kernel or a finite-difference stencil");
+void check_values(const OperatorRequest& req) {
+  if (req.q && (!std::isfinite(*req.q) || !(*req.q > 0.0)))
+    throw std::invalid_argument(fmt::format("--q: {} must be finite and > 0", *req.q));
+  if (req.dim && (*req.dim < 1 || *req.dim > 3)) throw std::invalid_argument(fmt::format("--dim: {} is outside 1..3", *req.dim));
   check_angle("--theta", req.theta_deg);
   check_angle("--elevation", req.elevation_deg);
+  (void)parse_form(req.form);
+  (void)parse_correction(req.correction);
+}
+
+void check_exclusions(const OperatorRequest& req) {
+  if (req.stencil.empty()) return;
+  if (!req.kernel.empty()) throw std::invalid_argument("--kernel excludes --stencil");
+  if (req.q) throw std::invalid_argument("--q excludes --stencil");
+}
+
+ResolvedOperator resolve(const OperatorRequest& req) {
+  check_values(req);
+  check_exclusions(req);
   ResolvedOperator r;
   r.form = parse_form(req.form);
   r.correction = parse_correction(req.correction);
@@ -200,6 +214,9 @@ std::vector<double> curve_grid(const CurveRequest& req) {
     for (double x : req.kdx)
       if (!std::isfinite(x) || !(x > 0.0) || !(x <= pi))
         throw std::invalid_argument(fmt::format("--kdx: {} must be in (0, pi]", x));
+    // An explicit list replaces the grid: a grid setting beside it is a conflict (CLI11's wording).
+    if (req.n != CurveRequest{}.n) throw std::invalid_argument("--kdx excludes --n");
+    if (req.kdx_max != CurveRequest{}.kdx_max) throw std::invalid_argument("--kdx excludes --kdx-max");
     return req.kdx;
   }
   if (req.n < 1 || req.n > 10000000) throw std::invalid_argument(fmt::format("--n: {} must be in 1..10000000", req.n));
@@ -250,6 +267,7 @@ std::string to_string(DeviationStatus s) {
 }
 
 KstarResult kstar(const KstarRequest& req) {
+  check_values(req.op);
   KstarResult r;
   r.criterion = parse_criterion(req.criterion);
   r.tol = req.tol;
@@ -259,6 +277,8 @@ KstarResult kstar(const KstarRequest& req) {
   s.tol = req.tol;
   s.kdx_max = req.kdx_max;
   validate(s);
+  check_exclusions(req.op);
+  if (req.all_directions && req.op.theta_deg != 0.0) throw std::invalid_argument("--theta excludes --all-directions");
   r.op = resolve(req.op);
   if (req.all_directions) {
     const DirectionalMinimum m = deviating_point_all_directions(r.op.op, r.op.lattice, r.op.form, s);
@@ -296,10 +316,25 @@ Document kstar_document(const KstarResult& r, const std::string& command_line) {
 // ---- sweep ----------------------------------------------------------------------------------
 
 SweepOutput run_sweep(const SweepRequest& req) {
+  // The values in the CLI's option order, then the relation --theta / --all-directions.
+  if (req.dim && (*req.dim < 1 || *req.dim > 3)) throw std::invalid_argument(fmt::format("--dim: {} is outside 1..3", *req.dim));
   check_angle("--theta", req.theta_deg);
   check_angle("--elevation", req.elevation_deg);
+  (void)parse_form(req.form);
+  (void)parse_correction(req.correction);
+  (void)parse_criterion(req.criterion);
+  if (!std::isfinite(req.tol) || !(req.tol > 0.0)) throw std::invalid_argument(fmt::format("--tol: {} must be finite and > 0", req.tol));
+  if (!std::isfinite(req.q_min) || !(req.q_min > 0.0))
+    throw std::invalid_argument(fmt::format("--q-min: {} must be finite and > 0", req.q_min));
+  if (!std::isfinite(req.q_max) || !(req.q_max > 0.0))
+    throw std::invalid_argument(fmt::format("--q-max: {} must be finite and > 0", req.q_max));
+  if (!std::isfinite(req.q_step) || !(req.q_step > 0.0))
+    throw std::invalid_argument(fmt::format("--q-step: {} must be finite and > 0", req.q_step));
   if (!std::isfinite(req.min_prominence) || req.min_prominence < 0.0)
     throw std::invalid_argument(fmt::format("--min-prominence: {} must be finite and >= 0", req.min_prominence));
+  if (req.threads < 0 || req.threads > 1024)
+    throw std::invalid_argument(fmt::format("--threads: {} is outside 0..1024", req.threads));
+  if (req.all_directions && req.theta_deg != 0.0) throw std::invalid_argument("--theta excludes --all-directions");
   SweepOutput out{req.kernel, resolve_lattice(req.dim, req.lattice), req, {}, {}, 0.0};
   const Kernel k = resolve_kernel(req.kernel);
   out.kernel = k.name();
@@ -317,7 +352,7 @@ SweepOutput run_sweep(const SweepRequest& req) {
   st.correction = parse_correction(req.correction);
   st.deviation.criterion = parse_criterion(req.criterion);
   st.deviation.tol = req.tol;
-  st.threads = req.threads;
+  st.threads = static_cast<unsigned>(req.threads);
   st.min_prominence = req.min_prominence;
   validate(st.deviation);
   const std::vector<double> grid = sweep_grid(req.q_min, req.q_max, req.q_step);

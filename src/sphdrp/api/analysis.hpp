@@ -48,7 +48,15 @@ struct ResolvedOperator {
   [[nodiscard]] Json fields() const;
 };
 
-/// Resolves names and defaults and builds the gradient operator.
+/// The option values of a request, in the CLI's option order: --q finite > 0 (when given),
+/// --dim 1..3, --theta and --elevation finite, --form and --correction known names.
+void check_values(const OperatorRequest& req);
+/// The relations of the options (CLI11's wording): "--kernel excludes --stencil",
+/// "--q excludes --stencil".
+void check_exclusions(const OperatorRequest& req);
+
+/// Resolves names and defaults and builds the gradient operator (check_values and
+/// check_exclusions first).
 [[nodiscard]] ResolvedOperator resolve(const OperatorRequest& req);
 
 /// Resolves --dim/--lattice: the lattice named, else default_lattice(dim); they must agree.
@@ -146,7 +154,7 @@ struct SweepRequest {
   double q_max = 5.0;
   double q_step = 0.01;
   double min_prominence = 0.005;
-  unsigned threads = 0;
+  int threads = 0; ///< 0..1024 (0: all cores)
 };
 struct SweepOutput {
   std::string kernel;

@@ -126,7 +126,9 @@ PaperOutput paper(const PaperRequest& req, const std::string& command_line) {
   if (!std::isfinite(req.tol) || !(req.tol > 0.0))
     throw std::invalid_argument(fmt::format("--tol: {} must be finite and > 0", req.tol));
   if (req.curve_n < 2 || req.curve_n > 100000)
-    throw std::invalid_argument(fmt::format("--n: {} must be in 2..100000", req.curve_n));
+    throw std::invalid_argument(fmt::format("--n: {} is outside 2..100000", req.curve_n));
+  if (req.threads < 0 || req.threads > 1024)
+    throw std::invalid_argument(fmt::format("--threads: {} is outside 0..1024", req.threads));
 
   PaperOutput out;
   const double q0 = req.paper_q;

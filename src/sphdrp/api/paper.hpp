@@ -25,7 +25,7 @@ struct PaperRequest {
   int curve_n = 400;          ///< samples of the curves, k dx = i pi / n
   double paper_q = 1.02;      ///< the paper's h/dx for Figure 2
   double paper_kstar = 0.372; ///< the paper's stated k*dx at h = 1.02 dx
-  unsigned threads = 0;       ///< sweep threads (0: all cores)
+  int threads = 0;            ///< sweep threads, 0..1024 (0: all cores)
 };
 
 struct PaperOutput {

@@ -1,0 +1,256 @@
+#include "sphdrp/api/plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "sphdrp/api/analysis.hpp"
+#include "sphdrp/plan/planner.hpp"
+#include "sphdrp/plan/validation.hpp"
+
+namespace sphdrp::api {
+
+namespace {
+
+void check_positive(const char* name, double v) {
+  if (!std::isfinite(v) || !(v > 0.0)) throw std::invalid_argument(fmt::format("{}: {} must be finite and > 0", name, v));
+}
+
+void check_integer(const char* name, long long v, long long lo, long long hi) {
+  if (v < lo || v > hi) throw std::invalid_argument(fmt::format("{}: {} is outside {}..{}", name, v, lo, hi));
+}
+
+void check_required(const char* name, bool given) {
+  if (!given) throw std::invalid_argument(fmt::format("{} is required", name)); // CLI11's wording
+}
+
+Json setting_json(const plan::Setting& s) {
+  return Json{{"kernel", s.kernel},
+              {"kernel_source", s.kernel_source},
+              {"builtin", s.builtin},
+              {"correction", to_string(s.correction)},
+              {"q", s.q},
+              {"integrator", to_string(s.integrator)},
+              {"dx", s.dx},
+              {"dt", s.dt},
+              {"cfl", s.cfl},
+              {"cfl_fraction", s.cfl_fraction},
+              {"cfl_limit", s.cfl_limit},
+              {"kdx_max", s.kdx_max},
+              {"ppw", s.ppw},
+              {"neighbours", s.neighbours},
+              {"particles", s.particles},
+              {"steps", s.steps},
+              {"small_k_slope", s.small_k_slope},
+              {"predicted_error", number_or_null(s.predicted_error)},
+              {"predicted_wall_s", number_or_null(s.predicted_wall_s)}};
+}
+
+// validate N: N settings of the front (uncorrected kernels: the duct solver has no
+// correction; predicted error between E/4 and 2.5 rad, where the measured phase needs no
+// unwrapping; predicted wall <= validate_max_wall), spread evenly, plus the recommendation
+// and the best built-in setting when they qualify; each run on the duct (validation.hpp). The
+// table becomes `validation`; the front moves to the JSON member `front`.
+void validate_on_duct(const PlanRequest& req, const plan::PlanResult& r, const plan::CostModel& cost, Document& doc) {
+  const double e = r.problem.max_phase_error;
+  auto qualifies = [&](const plan::Setting& s) {
+    return s.correction == Correction::none && s.predicted_wall_s <= req.validate_max_wall &&
+           s.predicted_error >= e / 4 && s.predicted_error <= 2.5;
+  };
+  std::vector<const plan::Setting*> pool;
+  for (const auto& s : r.front)
+    if (qualifies(s)) pool.push_back(&s);
+  std::vector<std::pair<std::string, plan::Setting>> chosen;
+  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(req.validate), pool.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t at = n == 1 ? 0 : i * (pool.size() - 1) / (n - 1);
+    chosen.emplace_back("front", *pool[at]);
+  }
+  auto add = [&](const char* role, const std::optional<plan::Setting>& s) {
+    if (s && s->correction == Correction::none && s->predicted_wall_s <= req.validate_max_wall)
+      chosen.emplace_back(role, *s);
+  };
+  add("recommendation", r.recommendation);
+  add("best_builtin", r.best_builtin);
+  if (chosen.empty())
+    throw std::invalid_argument(fmt::format(
+        "--validate: no front setting qualifies (uncorrected kernel, predicted error in [E/4, 2.5] rad, predicted "
+        "wall <= --validate-max-wall {} s)",
+        req.validate_max_wall));
+  Json front = Json::array();
+  for (const auto& row : doc.table.rows) {
+    Json obj = Json::object();
+    for (std::size_t c = 0; c < doc.table.columns.size(); ++c) obj[doc.table.columns[c]] = row[c];
+    front.push_back(obj);
+  }
+  doc.extra["front"] = front;
+  doc.table_name = "validation";
+  doc.table.columns = {"role",          "kernel",           "q",
+                       "integrator",    "cfl_fraction",     "dx",
+                       "dt",            "ppw",              "particles",
+                       "steps",         "probe_distance",   "predicted_error",
+                       "measured_error", "error_ratio",     "predicted_error_fmax",
+                       "measured_error_fmax", "predicted_wall_s", "measured_wall_s",
+                       "wall_ratio",    "within_targets"};
+  doc.table.rows.clear();
+  int within = 0;
+  for (const auto& [role, s] : chosen) {
+    const plan::ValidationRun v = plan::validate_on_duct(r.problem, s, cost);
+    const bool ok = v.error_ratio() <= 1.5 && v.error_ratio() >= 1 / 1.5 && v.wall_ratio() <= 2 && v.wall_ratio() >= 0.5;
+    within += ok ? 1 : 0;
+    doc.table.rows.push_back({role, s.kernel, s.q, to_string(s.integrator), s.cfl_fraction, s.dx, s.dt, s.ppw,
+                              v.particles, v.steps, v.probe_distance, v.predicted_error, v.measured_error,
+                              v.error_ratio(), v.predicted_error_fmax, v.measured_error_fmax, v.predicted_wall_s,
+                              v.measured_wall_s, v.wall_ratio(), ok});
+  }
+  doc.fields["validation_runs"] = chosen.size();
+  doc.fields["validation_within_targets"] = within;
+  doc.metadata["validation"] =
+      "duct (sphdrp::acoustics, 1 thread), probes on the axis --distance apart, source bandwidth B = pi fmax; "
+      "phase error max over 48 frequencies <= fmax of |arg(P2 conj(P1) exp(-i omega d/c0))|; targets: error ratio "
+      "within 1.5x, wall ratio within 2x";
+}
+
+// The kernel choices of the enumeration: --kernels (each built-in name with and without the
+// correction, each file at its design q), the files of --kernel-dir, --q on the built-ins,
+// --correction filtering the variants.
+std::vector<plan::KernelChoice> kernel_choices(const PlanRequest& req) {
+  std::vector<plan::KernelChoice> out;
+  std::vector<std::string> names = req.kernels;
+  if (!req.kernel_dir.empty()) {
+    if (!std::filesystem::is_directory(req.kernel_dir))
+      throw std::invalid_argument(fmt::format("--kernel-dir: '{}' is not a directory", req.kernel_dir));
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(req.kernel_dir))
+      if (e.path().extension() == ".json") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    if (names.empty()) names = {"cubic", "quintic", "wendland_c2"};
+    names.insert(names.end(), files.begin(), files.end());
+  }
+  for (const std::string& n : names) {
+    auto more = plan::choices_for(n);
+    for (auto& ch : more)
+      if (ch.builtin && !req.q.empty()) ch.q_values = req.q;
+    out.insert(out.end(), more.begin(), more.end());
+  }
+  if (out.empty() && !req.q.empty()) {
+    out = plan::builtin_choices();
+    for (auto& ch : out) ch.q_values = req.q;
+  }
+  if (out.empty() && req.correction != "both") out = plan::builtin_choices();
+  if (req.correction != "both") {
+    const Correction keep = parse_correction(req.correction);
+    std::erase_if(out, [&](const plan::KernelChoice& ch) { return ch.correction != keep; });
+  }
+  return out;
+}
+
+} // namespace
+
+void validate(const PlanRequest& req) {
+  // Values in the CLI's option order, then the required options (CLI11's order).
+  if (req.fmax) check_positive("--fmax", *req.fmax);
+  check_positive("--c0", req.c0);
+  if (req.distance) check_positive("--distance", *req.distance);
+  if (req.max_phase_error) check_positive("--max-phase-error", *req.max_phase_error);
+  if (req.dim) check_integer("--dim", *req.dim, 1, 3);
+  for (double q : req.q) check_positive("--q", q);
+  if (req.correction != "both" && req.correction != "none" && req.correction != "first-moment")
+    throw std::invalid_argument(
+        fmt::format("--correction: unknown '{}'; valid: none, first-moment, both", req.correction));
+  for (const std::string& i : req.integrators)
+    if (i != "leapfrog" && i != "rk4")
+      throw std::invalid_argument(fmt::format("--integrators: unknown '{}'; valid: leapfrog, rk4", i));
+  if (req.length) check_positive("--length", *req.length);
+  check_positive("--width", req.width);
+  check_positive("--depth", req.depth);
+  if (req.time_span) check_positive("--time-span", *req.time_span);
+  check_integer("--samples", req.samples, 2, 100000);
+  if (req.cost_t_particle && (!std::isfinite(*req.cost_t_particle) || *req.cost_t_particle < 0.0))
+    throw std::invalid_argument(fmt::format("--cost-t-particle: {} must be finite and >= 0", *req.cost_t_particle));
+  if (req.cost_t_pair && (!std::isfinite(*req.cost_t_pair) || *req.cost_t_pair < 0.0))
+    throw std::invalid_argument(fmt::format("--cost-t-pair: {} must be finite and >= 0", *req.cost_t_pair));
+  check_integer("--validate", req.validate, 0, 100);
+  check_positive("--validate-max-wall", req.validate_max_wall);
+  check_integer("--threads", req.threads, 0, 1024);
+  check_required("--fmax", req.fmax.has_value());
+  check_required("--distance", req.distance.has_value());
+  check_required("--max-phase-error", req.max_phase_error.has_value());
+  (void)resolve_lattice(req.dim, req.lattice);
+}
+
+Document plan(const PlanRequest& req, const std::string& command_line) {
+  validate(req);
+  const Lattice lattice = resolve_lattice(req.dim, req.lattice);
+  plan::Problem problem;
+  problem.fmax = *req.fmax;
+  problem.c0 = req.c0;
+  problem.distance = *req.distance;
+  problem.max_phase_error = *req.max_phase_error;
+  problem.lattice = lattice.kind();
+  problem.length = req.length.value_or(0.0);
+  problem.width = req.width;
+  problem.depth = req.depth;
+  problem.time_span = req.time_span.value_or(0.0);
+  problem.direction = req.direction;
+
+  plan::PlanOptions po;
+  po.kernels = kernel_choices(req);
+  po.integrators.clear();
+  for (const std::string& i : req.integrators) po.integrators.push_back(parse_integrator(i));
+  po.cfl_fractions = req.cfl_fractions;
+  po.kdx_min = req.kdx_min;
+  po.samples = req.samples;
+  po.threads = static_cast<unsigned>(req.threads);
+  if (req.calibrate) po.cost = plan::calibrate_cost_model();
+  if (req.cost_t_particle) po.cost.t_particle = *req.cost_t_particle;
+  if (req.cost_t_pair) po.cost.t_pair = *req.cost_t_pair;
+  if (req.cost_t_particle || req.cost_t_pair)
+    po.cost.provenance = fmt::format("given: t_particle = {} s, t_pair = {} s", po.cost.t_particle, po.cost.t_pair);
+  const plan::PlanResult r = plan::make_plan(problem, po);
+
+  Document doc;
+  doc.metadata = metadata_json(
+      command_line,
+      Json{{"error_model", "E(dx) = max over 0 < k <= k_max of D k |c_num(k dx)/c0 - 1|, c_num the fully discrete "
+                           "phase speed (acoustic symbol along x times the integrator's phase), k_max = 2 pi fmax/c0"},
+           {"cost_model", "wall = particles x steps x stages x (t_particle + t_pair x neighbours); particles = "
+                          "domain / dx^d, steps = ceil(T / dt), dt = C dx / c0, stages: leapfrog 1, rk4 4"},
+           {"cost_provenance", r.cost_provenance},
+           {"cfl", "C = c0 dt / dx, a fraction of the exact stability limit (sphdrp stability)"}});
+  const auto& p = r.problem;
+  doc.fields = Json{{"fmax", p.fmax},
+                    {"c0", p.c0},
+                    {"distance", p.distance},
+                    {"wavelengths", p.distance * p.fmax / p.c0},
+                    {"max_phase_error", p.max_phase_error},
+                    {"dim", lattice.dim()},
+                    {"lattice", lattice.name()},
+                    {"domain_measure", p.domain_measure()},
+                    {"time_span", p.effective_time_span()},
+                    {"combinations", r.combinations},
+                    {"cost_t_particle", po.cost.t_particle},
+                    {"cost_t_pair", po.cost.t_pair}};
+  doc.fields["recommendation"] = setting_json(*r.recommendation);
+  doc.fields["best_builtin"] = r.best_builtin ? setting_json(*r.best_builtin) : Json(nullptr);
+  doc.fields["builtin_reason"] = r.best_builtin ? Json(nullptr) : Json(r.builtin_reason);
+  doc.fields["speedup_vs_builtin"] = r.speedup_vs_builtin ? Json(*r.speedup_vs_builtin) : Json(nullptr);
+  doc.table_name = "front";
+  doc.table.columns = {"kernel", "q",        "integrator", "cfl_fraction", "dx",       "dt",
+                       "ppw",    "particles", "steps",     "predicted_error", "predicted_wall_s"};
+  for (const auto& s : r.front)
+    doc.table.rows.push_back({s.kernel, s.q, to_string(s.integrator), s.cfl_fraction, s.dx, s.dt, s.ppw, s.particles,
+                              s.steps, s.predicted_error, s.predicted_wall_s});
+  Json inf = Json::array();
+  for (const auto& i : r.infeasible)
+    inf.push_back({{"kernel", i.kernel}, {"q", i.q}, {"floor_error", i.floor_error}, {"reason", i.reason}});
+  doc.extra["infeasible"] = inf;
+  if (req.validate > 0) validate_on_duct(req, r, po.cost, doc);
+  return doc;
+}
+
+} // namespace sphdrp::api

@@ -1,0 +1,69 @@
+#pragma once
+// The request of `sphdrp plan` and the Document it produces (issue 6, item 3): the cheapest
+// kernel, q, dx, dt and integrator whose predicted phase error over the propagation distance at
+// f_max stays below max_phase_error, with the Pareto front of predicted error against
+// predicted wall time; optionally (validate > 0) some of the front run on the duct solver.
+// Shared by apps/sphdrp/cmd_plan.cpp and the Python binding sphdrp.plan(). Library:
+// sphdrp/plan/{planner,cost_model,validation}.hpp (the error and cost models are documented
+// there).
+//
+// The request holds every field of plan::Problem and plan::PlanOptions as plain values (names,
+// numbers), so that this header needs no sphdrp::plan type: sphdrp::api links sphdrp::plan
+// PRIVATE. Defaults are the planner's own.
+//
+// JSON keys: recommendation, best_builtin (null with builtin_reason), speedup_vs_builtin, front
+// (the table; with validate > 0 the JSON member `front`, and the table becomes `validation`),
+// infeasible. Refuses (std::invalid_argument "--max-phase-error: ...") when no enumerated
+// setting meets E, with the smallest reachable error.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sphdrp/api/document.hpp"
+#include "sphdrp/dispersion/gradient_operator.hpp" // Vec3
+#include "sphdrp/lattice/lattice.hpp"
+
+namespace sphdrp::api {
+
+struct PlanRequest {
+  // ---- plan::Problem --------------------------------------------------------------------
+  std::optional<double> fmax;            ///< required: highest frequency of interest (Hz), finite > 0
+  double c0 = 340.0;                     ///< sound speed (m/s), finite > 0
+  std::optional<double> distance;        ///< required: propagation distance (m), finite > 0
+  std::optional<double> max_phase_error; ///< required: E, the largest phase error accepted (rad), > 0
+  std::optional<int> dim;                ///< 1..3; default 2, or the lattice's dimension
+  std::optional<std::string> lattice;    ///< line|square|hex|cubic; default by dim
+  std::optional<double> length;          ///< domain length along the propagation (m); default distance
+  double width = 0.3;                    ///< domain width (m; 2D, 3D), > 0
+  double depth = 0.3;                    ///< domain depth (m; 3D), > 0
+  std::optional<double> time_span;       ///< simulated time (s); default distance / c0
+  Vec3 direction{1.0, 0.0, 0.0};         ///< propagation direction (Problem::direction)
+
+  // ---- plan::PlanOptions ----------------------------------------------------------------
+  std::vector<std::string> kernels; ///< built-in names and kernel files *.json; default cubic, quintic, wendland_c2
+  std::string kernel_dir;           ///< also every *.json kernel file in this directory
+  std::vector<double> q;            ///< q values of the built-in kernels (each > 0); default 0.6, 0.65, ..., 2.5
+  std::string correction = "both";  ///< none | first-moment | both: which variants of every kernel
+  std::vector<std::string> integrators{"leapfrog", "rk4"};
+  std::vector<double> cfl_fractions{0.1, 0.2, 0.3, 0.5, 0.7, 0.9}; ///< of the exact limit, in (0, 1]
+  double kdx_min = 0.01;            ///< smallest k_max dx enumerated, in (0, pi)
+  int samples = 160;                ///< geometric k dx samples of the error model
+  bool calibrate = false;           ///< time the duct solver now instead of the built-in cost constants
+  std::optional<double> cost_t_particle; ///< CostModel::t_particle (s), instead of the default or calibration
+  std::optional<double> cost_t_pair;     ///< CostModel::t_pair (s)
+  int threads = 0;                  ///< enumeration threads, 0..1024 (0: all)
+
+  // ---- validation on the duct -------------------------------------------------------------
+  int validate = 0;                 ///< 0..100 front settings run on the duct
+  double validate_max_wall = 120.0; ///< largest predicted wall time (s) of a validation run, > 0
+};
+
+/// Checks the options the planner does not check itself, in the CLI's option order; throws
+/// std::invalid_argument naming the first bad option.
+void validate(const PlanRequest& req);
+
+/// Runs the planner (and the validation runs) and lays out its Document.
+[[nodiscard]] Document plan(const PlanRequest& req, const std::string& command_line);
+
+} // namespace sphdrp::api
