@@ -1,5 +1,5 @@
 # Tests of sphdrp/acoustics (the duct solver, issue 4), one executable per header.
-foreach(t duct_config duct_scene duct_operator duct_solver prediction duct_report blowup precision closed_box pml_extremes)
+foreach(t duct_config duct_scene duct_operator duct_solver prediction duct_report blowup precision closed_box pml_extremes designed_kernel)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.cpp)
     sphdrp_add_test(sphdrp_${t}_test SOURCES ${t}_test.cpp LIBS sphdrp::acoustics)
     target_include_directories(sphdrp_${t}_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -11,6 +11,10 @@ if(TARGET sphdrp AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/duct_cli_test.cpp)
   target_include_directories(sphdrp_duct_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(sphdrp_duct_cli_test PRIVATE SPHDRP_CLI="$<TARGET_FILE:sphdrp>")
   add_dependencies(sphdrp_duct_cli_test sphdrp)
+endif()
+# The designed-kernel test reads the kernel file's design q with nlohmann_json.
+if(TARGET sphdrp_designed_kernel_test)
+  target_link_libraries(sphdrp_designed_kernel_test PRIVATE nlohmann_json::nlohmann_json)
 endif()
 # Blow-up detection (issue 6); with the CLI built it also checks `sphdrp duct`'s exit status 3.
 if(TARGET sphdrp_blowup_test)
