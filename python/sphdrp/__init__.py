@@ -39,8 +39,8 @@ try:
 except ImportError:
     _build_info = None
 
-__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "paper", "duct", "design", "Kernel", "have_core",
-           "cli_path", "__version__"]
+__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "stability", "plan", "paper", "duct", "design",
+           "Kernel", "have_core", "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
 
@@ -147,6 +147,77 @@ def sweep(*, kernel: str = "cubic", dim: int | None = None, lattice: str | None 
         kernel=kernel, dim=dim, lattice=lattice, theta=theta, elevation=elevation,
         all_directions=all_directions, form=form, correction=correction, criterion=criterion,
         tol=tol, q_min=q_min, q_max=q_max, q_step=q_step, min_prominence=min_prominence,
+        threads=threads))
+
+
+def _names(x: Any) -> list[str]:
+    """A comma-separated string or a sequence of names, as the CLI's comma-separated lists."""
+    if x is None:
+        return []
+    if isinstance(x, str):
+        return [v for v in x.split(",") if v]
+    return [str(v) for v in x]
+
+
+def stability(*, kernel: str | None = None, stencil: str | None = None, q: float | None = None,
+              dim: int | None = None, lattice: str | None = None, theta: float | None = None,
+              elevation: float = 0.0, form: str = "acoustic", correction: str = "none",
+              integrator: str = "all", cfl=None, cfl_fraction=None, kdx=None, n: int | None = None,
+              kdx_max: float | None = None, q_min: float | None = None, q_max: float | None = None,
+              q_step: float | None = None, c0: float | None = None, dx: float | None = None) -> dict:
+    """``sphdrp stability``: the exact stability limit C_max = nu_max / max_k |Ghat(k)| dx of
+    the fully discrete scheme (leapfrog nu_max = 2, rk4 2 sqrt 2) and the fully discrete
+    dispersion against k dx and the CFL number.
+
+    With ``q`` (or a stencil, or a kernel file at its design q): the fields max_symbol_norm,
+    kdx_at_max_*, upper_bound, cfl_max_leapfrog, cfl_max_rk4, the list ``limits`` (with dt_max
+    when ``c0`` and ``dx`` are given) and the table ``points`` as NumPy columns (integrator,
+    cfl, cfl_fraction, kdx, kbar_dx, nu, amplification, kbar_eff_dx, phase_velocity,
+    group_velocity, semi_phase_velocity, semi_group_velocity, stable). The CFL numbers are
+    ``cfl`` (absolute) or ``cfl_fraction`` of each limit (default 0.5); the k dx grid is ``kdx``
+    or ``n`` points up to ``kdx_max`` (default 100 up to pi). ``form`` defaults to acoustic here.
+
+    With ``q_min``, ``q_max``, ``q_step``: the table ``limits`` against q instead.
+    Bad arguments raise ValueError with the command line's message."""
+    return _flatten(_need_core().stability(
+        kernel=kernel, stencil=stencil, q=q, dim=dim, lattice=lattice, theta=theta,
+        elevation=elevation, form=form, correction=correction, integrator=integrator,
+        cfl=_list(cfl) or [], cfl_fraction=_list(cfl_fraction), kdx=_list(kdx) or [], n=n,
+        kdx_max=kdx_max, q_min=q_min, q_max=q_max, q_step=q_step, c0=c0, dx=dx))
+
+
+def plan(*, fmax: float, distance: float, max_phase_error: float, c0: float = 340.0,
+         dim: int | None = None, lattice: str | None = None, kernels=None, kernel_dir: str = "",
+         q=None, correction: str = "both", integrators=("leapfrog", "rk4"),
+         cfl_fractions=(0.1, 0.2, 0.3, 0.5, 0.7, 0.9), length: float | None = None,
+         width: float = 0.3, depth: float = 0.3, time_span: float | None = None,
+         direction=(1.0, 0.0, 0.0), kdx_min: float = 0.01, samples: int = 160,
+         calibrate: bool = False, cost_t_particle: float | None = None,
+         cost_t_pair: float | None = None, validate: int = 0, validate_max_wall: float = 120.0,
+         threads: int = 0) -> dict:
+    """``sphdrp plan``: the cheapest kernel, q, dx, dt and integrator whose predicted phase
+    error over ``distance`` (m) at ``fmax`` (Hz) stays <= ``max_phase_error`` (rad), and the
+    Pareto front of predicted error against predicted wall time.
+
+    Returns the members of ``sphdrp plan --format json``: the problem (fmax, c0, distance,
+    wavelengths, ...), ``recommendation`` and ``best_builtin`` (dicts, or None with
+    ``builtin_reason``), ``speedup_vs_builtin``, the table ``front`` as NumPy columns, and
+    ``infeasible`` (the kernel choices that cannot meet the bound, and why). ``kernels`` and the
+    other lists take a sequence or a comma-separated string, as the CLI options do. With
+    ``validate=N`` the front is run on the duct solver (slow): the table becomes
+    ``validation`` and the front moves to the list ``front``. ``direction`` (a unit vector),
+    ``samples`` (error-model samples) and ``cost_t_particle``/``cost_t_pair`` (the cost model's
+    constants, s) expose the planner's remaining settings.
+    Raises ValueError with the command line's message on bad input, and when no setting meets
+    the bound (the message gives the smallest reachable error)."""
+    return _flatten(_need_core().plan(
+        fmax=fmax, c0=c0, distance=distance, max_phase_error=max_phase_error, dim=dim,
+        lattice=lattice, kernels=_names(kernels), kernel_dir=kernel_dir, q=_list(q) or [],
+        correction=correction, integrators=_names(integrators),
+        cfl_fractions=_list(cfl_fractions) or [], length=length, width=width, depth=depth,
+        time_span=time_span, direction=[float(v) for v in direction], kdx_min=kdx_min,
+        samples=samples, calibrate=calibrate, cost_t_particle=cost_t_particle,
+        cost_t_pair=cost_t_pair, validate=validate, validate_max_wall=validate_max_wall,
         threads=threads))
 
 
