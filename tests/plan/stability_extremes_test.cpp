@@ -5,7 +5,9 @@
 //  - 10^5 leapfrog steps in a closed periodic box: the acoustic energy does not drift;
 //  - q from just above 0.5 to 10;
 //  - the PML with tiny and huge damping.
-// The solver computes in double precision only (no single-precision variant to compare).
+// Single against double precision, the closed box with hard walls, the PML at alpha 1e-6..1e6
+// and the shipped kernels with sign-changing gradient weights: tests/acoustics/{precision,
+// closed_box,pml_extremes,designed_kernel}_test.cpp.
 #include <algorithm>
 #include <cmath>
 #include <random>
