@@ -9,7 +9,9 @@ function(sphdrp_add_test name)
   target_compile_definitions(${name} PRIVATE
     SPHDRP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SPHDRP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  # NO_PRETTY_VALUES: the suites name their parameters (INSTANTIATE_TEST_SUITE_P name generators),
+  # so the CTest name needs no "# GetParam() = 24-byte object <...>" dump appended.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES LABELS unit)
 endfunction()
 
 foreach(area kernels lattice dispersion design acoustics plan apps)

@@ -83,7 +83,13 @@ TEST_P(NaiveVsAssembled, AgreeToRoundOff) {
 INSTANTIATE_TEST_SUITE_P(Kernels, NaiveVsAssembled,
                          ::testing::Values(std::make_tuple("cubic", 1.02, false), std::make_tuple("cubic", 4.02, false),
                                            std::make_tuple("quintic", 1.3, false),
-                                           std::make_tuple("wendland_c2", 2.02, true)));
+                                           std::make_tuple("wendland_c2", 2.02, true)),
+                         [](const auto& p) { // e.g. cubic_q1p02_walls
+                           std::string s = fmt::format("{}_q{}_{}", std::get<0>(p.param), std::get<1>(p.param),
+                                                       std::get<2>(p.param) ? "periodic" : "walls");
+                           for (char& ch : s) ch = ch == '.' ? 'p' : ch;
+                           return s;
+                         });
 
 TEST(AssembledOperator, LinearFieldGivesTheFirstMoment) {
   // For p = a x, sum_j w_j (p_i + p_j)/dx = a sum_j w_j o_jx = a M_xx (sum_j w_j = 0):

@@ -104,7 +104,13 @@ TEST_P(PeriodicPlaneWave, ReproducesTheDiscreteModeToRoundOff) {
 INSTANTIATE_TEST_SUITE_P(Integrators, PeriodicPlaneWave,
                          ::testing::Values(std::make_tuple(sphdrp::Integrator::leapfrog, "cubic", 1.02),
                                            std::make_tuple(sphdrp::Integrator::rk4, "cubic", 1.02),
-                                           std::make_tuple(sphdrp::Integrator::leapfrog, "quintic", 1.5)));
+                                           std::make_tuple(sphdrp::Integrator::leapfrog, "quintic", 1.5)),
+                         [](const auto& p) { // e.g. leapfrog_cubic_q1p02
+                           std::string s = fmt::format("{}_{}_q{}", sphdrp::to_string(std::get<0>(p.param)),
+                                                       std::get<1>(p.param), std::get<2>(p.param));
+                           for (char& ch : s) ch = ch == '.' ? 'p' : ch;
+                           return s;
+                         });
 
 TEST(DuctSolver, WellResolvedPlaneWaveMatchesTheExactSolutionWithinThePredictedPhaseError) {
   // 64 particles per wavelength: p differs from the exact cos(k (x - c0 t)) only by the

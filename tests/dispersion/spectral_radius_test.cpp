@@ -125,7 +125,15 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"quintic", 1.1, LatticeKind::hex, Correction::none},
                       Case{"cubic", 1.5, LatticeKind::hex, Correction::first_moment},
                       Case{"cubic", 1.02, LatticeKind::cubic, Correction::none},
-                      Case{"wendland_c2", 1.2, LatticeKind::cubic, Correction::first_moment}));
+                      Case{"wendland_c2", 1.2, LatticeKind::cubic, Correction::first_moment}),
+    [](const ::testing::TestParamInfo<Case>& p) { // e.g. cubic_q1p02_square_none
+      std::string q = std::to_string(p.param.q);
+      q.erase(q.find_last_not_of('0') + 1);
+      std::string s = std::string(p.param.kernel) + "_q" + q + "_" + Lattice(p.param.lattice).name() + "_" +
+                      to_string(p.param.correction);
+      for (char& ch : s) ch = (ch == '.' ? 'p' : ch == '-' ? '_' : ch);
+      return s;
+    });
 
 // An antisymmetric operator without the lattice's point-group symmetry: the library must scan
 // the half cell, not the wedge, and still find the maximum.
