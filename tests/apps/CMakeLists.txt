@@ -10,3 +10,12 @@ if(TARGET sphdrp)
   target_compile_definitions(sphdrp_cli_test PRIVATE SPHDRP_CLI="$<TARGET_FILE:sphdrp>")
   add_dependencies(sphdrp_cli_test sphdrp)
 endif()
+
+# sphdrp::api::stability() and plan(): their checks and closed forms, and the CLI printing
+# their Documents byte for byte.
+if(TARGET sphdrp)
+  sphdrp_add_test(sphdrp_stability_plan_api_test SOURCES stability_plan_api_test.cpp LIBS sphdrp::api)
+  target_include_directories(sphdrp_stability_plan_api_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(sphdrp_stability_plan_api_test PRIVATE SPHDRP_CLI="$<TARGET_FILE:sphdrp>")
+  add_dependencies(sphdrp_stability_plan_api_test sphdrp)
+endif()
