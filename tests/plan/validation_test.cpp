@@ -156,10 +156,13 @@ TEST(ModeWavenumber, Rk4RootDampsAtTheTemporalRateOverTheGroupVelocity) {
 // A duct run whose phase error is known: the cubic spline at q = 1.02, leapfrog at C = 0.5,
 // dx = 0.02 m (34 PPW at f_max = 500 Hz), probes 3 m apart in a duct 4 particles high. Its
 // small-k speed error (s = 1.011), less its dispersion at k dx = 0.185, gives
-// d (k(omega) - omega/c0) = -0.165 rad at f_max, which the exact mode (mode_wavenumber) predicts; the solver carries that mode (DuctSolver's plane-wave
-// tests), so the measurement must return it. Bound: 1e-4 rad at every frequency, ten times the
-// largest deviation measured on the planner's settings at 1 kHz (9e-6 rad; validation.hpp) and
-// 6e-4 of the phase error itself. The half-length windows must agree to the same bound.
+// d (k(omega) - omega/c0) = -0.165 rad at f_max (largest |.| 0.175 rad mid-band), which the
+// exact mode (mode_wavenumber) predicts; the solver carries that mode (DuctSolver's plane-wave
+// tests), so the measurement must return it. Bound: 1e-6 rad at every frequency. Measured:
+// 3e-13 rad, and 3e-15 between the two window lengths: this setting has no slow out-of-band
+// train (34 PPW at f_max, far from the branch's top), so the windows miss nothing but
+// round-off; 1e-6 leaves room for the platform's round-off and stays far below the 1e-5 rad
+// the measurement reaches on the planner's settings (validation.hpp).
 TEST(ValidateOnDuct, CubicLeapfrogMeasuresTheExactModePhase) {
   Problem pr;
   pr.fmax = 500.0;
@@ -173,16 +176,46 @@ TEST(ValidateOnDuct, CubicLeapfrogMeasuresTheExactModePhase) {
   ASSERT_EQ(v.samples.size(), 48u);
   EXPECT_NEAR(v.probe_distance, 3.0, 0.02);
   for (const PhaseSample& p : v.samples) {
-    EXPECT_NEAR(p.measured, p.mode, 1e-4) << "f = " << p.frequency << " Hz";
-    EXPECT_LT(p.uncertainty, 1e-4) << "f = " << p.frequency << " Hz";
+    EXPECT_NEAR(p.measured, p.mode, 1e-6) << "f = " << p.frequency << " Hz";
+    EXPECT_LT(p.uncertainty, 1e-6) << "f = " << p.frequency << " Hz";
   }
   EXPECT_GT(v.mode_error_fmax, 0.1);
-  EXPECT_NEAR(v.measured_error, v.mode_error, 1e-4);
+  EXPECT_NEAR(v.measured_error, v.mode_error, 1e-6);
   // The planner's fixed-k model differs from the fixed-omega phase by c0/c_g to first order:
-  // here c_g/c0 = 1.005, a 0.5 % difference, explained to 1e-3 of the error.
+  // at f_max c_g/c0 = 0.9953, a 0.5 % difference, explained to 1e-3 of the error. (At the
+  // band's largest |error| d/dk [k (c_num - c0)] = c_g - c0 = 0, so the maxima nearly agree.)
   const PhaseSample& last = v.samples.back();
   EXPECT_NEAR(last.mode, last.predicted / last.group_velocity, 1e-3 * std::abs(last.mode));
   EXPECT_GT(std::abs(last.mode - last.predicted), 3e-3 * std::abs(last.mode));
+}
+
+// The case that misled the old measurement: the planner's recommendation for E = 0.1 rad over
+// 17 m at 1 kHz (designed kernel q = 1.55, RK4 at 0.5 C_max, 7.19 PPW), here over 4 m in a
+// duct 2 particles high. Its frequencies between f_max and the branch's top (1.9 f_max) trail
+// the pulse for tens of ms; the rectangular window [t_c - 3 t0, t_c + 3 t0] cut them and
+// measured 0.0283 rad against 0.0237 exact (up to 5.6e-3 rad off; with that window restored
+// this test fails). The tapered windows: 5e-6 rad. Bound 1e-4 rad, the same for the
+// half-length windows: 20 times the deviation measured, 50 times below the old error.
+TEST(ValidateOnDuct, DesignedKernelRk4WithASlowOutOfBandTrainMeasuresTheExactMode) {
+  Problem pr;
+  pr.fmax = 1000.0;
+  pr.c0 = 340.0;
+  pr.distance = 4.0;
+  pr.max_phase_error = 0.1;
+  pr.width = 0.1;
+  const std::string designed = std::string(SPHDRP_SOURCE_DIR) + "/tests/plan/data/designed_phase3e-4_R3.1.json";
+  const Kernel kernel = resolve_kernel(designed);
+  const KernelChoice choice{designed, kernel, Correction::none, false, {1.55}};
+  const double dx = 0.0473003067127057, dt = 7.836207976808193e-05; // the recommendation's
+  const Setting s = evaluate_setting(pr, choice, 1.55, Integrator::rk4, pr.c0 * dt / dx, dx, CostModel{});
+  const ValidationRun v = validate_on_duct(pr, s, CostModel{}, 0.5);
+  ASSERT_EQ(v.samples.size(), 48u);
+  for (const PhaseSample& p : v.samples) {
+    EXPECT_NEAR(p.measured, p.mode, 1e-4) << "f = " << p.frequency << " Hz";
+    EXPECT_LT(p.uncertainty, 1e-4) << "f = " << p.frequency << " Hz";
+  }
+  EXPECT_NEAR(v.mode_error, 0.0237, 5e-4);
+  EXPECT_NEAR(v.measured_error, v.mode_error, 1e-4);
 }
 
 TEST(ValidateOnDuct, RefusesCorrectedKernels) {
