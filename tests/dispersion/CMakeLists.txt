@@ -6,6 +6,6 @@ foreach(t stencil gradient_operator modified_wavenumber deviating_point sweep)
   endif()
 endforeach()
 # Engineer "stability": symbol maximum, integrators, fully discrete dispersion (issue 6).
-foreach(t spectral_radius time_integrator fully_discrete)
+foreach(t spectral_radius time_integrator fully_discrete fully_discrete_measures)
   sphdrp_add_test(sphdrp_${t}_test SOURCES ${t}_test.cpp)
 endforeach()

@@ -23,6 +23,7 @@
 #include <span>
 #include <vector>
 
+#include "sphdrp/dispersion/deviating_point.hpp"
 #include "sphdrp/dispersion/modified_wavenumber.hpp"
 #include "sphdrp/dispersion/spectral_radius.hpp"
 #include "sphdrp/dispersion/time_integrator.hpp"
@@ -72,5 +73,46 @@ struct StabilityReport {
 };
 
 [[nodiscard]] StabilityReport stability_report(const GradientOperator& op, const Lattice& lattice);
+
+/// Inverse of discrete_phase on its monotone branch: the nu in [0, nu_max] with
+/// discrete_phase(nu) = theta (leapfrog: 2 sin(theta/2)); theta beyond the branch's end gives
+/// nu_max. The semi-discrete symbol that makes the fully discrete scheme exact at k dx = x is
+/// kbar dx = inverse_discrete_phase(C x) / C (the target of a fully discrete design).
+/// Throws std::invalid_argument for theta not finite and >= 0.
+[[nodiscard]] double inverse_discrete_phase(Integrator integrator, double theta);
+
+/// The fully discrete deviating point along one direction: the smallest k dx at which
+/// |c_num/c0 - 1| > tol (c_num the fully discrete phase velocity above, at CFL `cfl`).
+/// A sampled scan, not a bounded one: steps of at most 1e-3 in k dx, shortened where the
+/// criterion's local slope would use up more than half of the remaining margin in one step,
+/// then bisection of the bracket to 1e-12. status holds_to_limit when it holds up to
+/// kdx_max; fails_at_origin when it already fails at k dx = 1e-6 (a small-k speed error).
+[[nodiscard]] DeviatingPoint fully_discrete_deviating_point(const ModifiedWavenumber& mw, Integrator integrator,
+                                                            double cfl, double tol,
+                                                            double kdx_max = 3.14159265358979323846);
+
+/// The reach of a scheme for a propagation problem: the largest X <= kdx_max with
+///   max_{0 < x <= X} x |c_num(x)/c0 - 1| <= tol X,
+/// i.e. the largest k_max dx at which the phase error accumulated over a fixed distance D by
+/// every wave of the band k <= k_max stays below tol D k_max (the resolution planner's error
+/// model, plan/planner.hpp, with tol = E / (D k_max)). Unlike the deviating point it lets the
+/// relative error exceed tol at x < X (by X/x). Sampled as fully_discrete_deviating_point
+/// (steps <= 1e-3), the last crossing bisected to 1e-12. 0 when no X >= 1e-6 meets it.
+[[nodiscard]] double fully_discrete_reach(const ModifiedWavenumber& mw, Integrator integrator, double cfl, double tol,
+                                          double kdx_max = 3.14159265358979323846);
+
+/// Minimum over directions of fully_discrete_deviating_point (2D: every 0.5 degrees of the
+/// lattice's symmetry sector, then golden-section refinement around the smallest sample; 1D:
+/// along x). Throws std::invalid_argument for a 3D lattice ("--lattice: ...").
+[[nodiscard]] DirectionalMinimum fully_discrete_deviating_point_all_directions(const GradientOperator& op,
+                                                                               const Lattice& lattice, SymbolForm form,
+                                                                               Integrator integrator, double cfl,
+                                                                               double tol);
+
+/// Minimum over directions of fully_discrete_reach (sampled and refined as above); the
+/// result's point.kstar_dx is the reach.
+[[nodiscard]] DirectionalMinimum fully_discrete_reach_all_directions(const GradientOperator& op, const Lattice& lattice,
+                                                                     SymbolForm form, Integrator integrator, double cfl,
+                                                                     double tol);
 
 } // namespace sphdrp
