@@ -1,5 +1,6 @@
 #include "sphdrp/design/shape_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -112,10 +113,20 @@ ShapeModel::ShapeModel(int dim, double q, double kappa, std::vector<double> radi
   R.topLeftCorner(nz, n_p_) = -2.0 * F.transpose() * H * P;
   R.bottomLeftCorner(1, n_p_) = -(nrow.transpose() * P);
   R(nz, n_p_) = 1.0;
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+  // Symmetric (Jacobi) equilibration D K D y = D R, x = D y: the roughness entries grow like
+  // 1/L^5 on short segments (1e10 at R ~ 4 dx) while the normalisation row is O(1), so the
+  // unscaled pivots would span 20 orders of magnitude and LU's rank test would call the
+  // system singular. D scales A to unit diagonal and the constraint row to unit norm.
+  Eigen::VectorXd d(nz + 1);
+  for (int i = 0; i < nz; ++i) d(i) = 1.0 / std::sqrt(std::max(K(i, i), 1e-300));
+  const double cn = d.head(nz).cwiseProduct(c).norm();
+  d(nz) = cn > 0.0 ? 1.0 / cn : 1.0;
+  const Eigen::MatrixXd Ks = d.asDiagonal() * K * d.asDiagonal();
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(Ks);
   if (!lu.isInvertible())
-    throw std::runtime_error("design: the smoothing system of the kernel shape is singular");
-  const Eigen::MatrixXd sol = lu.solve(R);
+    throw std::runtime_error(fmt::format("design: the smoothing system of the kernel shape is singular (rank {} of {})",
+                                         lu.rank(), Ks.rows()));
+  const Eigen::MatrixXd sol = d.asDiagonal() * lu.solve(d.asDiagonal() * R);
   const Eigen::MatrixXd Z = sol.topLeftCorner(nz, n_p_);
   const Eigen::VectorXd z0 = sol.block(0, n_p_, nz, 1);
   const Eigen::MatrixXd Mfull = P + F * Z;
