@@ -29,6 +29,10 @@ struct DesignOptions {
   bool no_consistency = false;
   bool nonneg = false;
   double max_symbol_norm = 0.0;
+  std::string integrator;
+  double cfl = 0.0;
+  bool accumulated = false;
+  CLI::Option* cfl_opt = nullptr;
   std::string algorithm = "slsqp";
   int starts = 4;
   unsigned long long seed = 1;
@@ -100,6 +104,13 @@ void register_design(CLI::App& app) {
   o->norm_opt = sub->add_option("--max-symbol-norm", o->max_symbol_norm,
                                 "require max |Ghat| dx <= L over the Brillouin zone (sampled), L > 0")
                     ->check(sphdrp::cli::positive());
+  sub->add_option("--integrator", o->integrator,
+                  "fully discrete design: bound the phase speed of the scheme marched by this integrator "
+                  "(leapfrog, rk4) at --cfl, and keep it stable there (needs --criterion phase)");
+  o->cfl_opt = sub->add_option("--cfl", o->cfl, "CFL number c0 dt/dx of the fully discrete design, in (0, 10]");
+  sub->add_flag("--accumulated", o->accumulated,
+                "with --integrator: bound the phase error accumulated over a fixed distance by every wave of the "
+                "band, x |c_num/c0 - 1| <= tol X for x <= X (the planner's error model), instead of |c_num/c0 - 1| <= tol");
   sub->add_option("--algorithm", o->algorithm, "NLopt local algorithm: slsqp (LD_SLSQP) or cobyla (LN_COBYLA)")
       ->check(CLI::IsMember({"slsqp", "cobyla"}))
       ->capture_default_str();
@@ -136,6 +147,16 @@ void register_design(CLI::App& app) {
     r.consistency = !o->no_consistency;
     r.nonneg = o->nonneg;
     if (o->norm_opt->count() > 0) r.max_symbol_norm = o->max_symbol_norm;
+    if (!o->integrator.empty()) {
+      r.integrator = sphdrp::parse_integrator(o->integrator);
+      if (o->cfl_opt->count() == 0) throw std::invalid_argument("--cfl: required with --integrator (c0 dt/dx, in (0, 10])");
+      r.cfl = o->cfl;
+      r.accumulated = o->accumulated;
+    } else if (o->accumulated) {
+      throw std::invalid_argument("--accumulated: only with --integrator (a fully discrete design)");
+    } else if (o->cfl_opt->count() > 0) {
+      throw std::invalid_argument("--cfl: only with --integrator (a fully discrete design)");
+    }
     r.algorithm = sphdrp::design::parse_algorithm(o->algorithm);
     r.starts = o->starts;
     r.seed = o->seed;

@@ -12,6 +12,7 @@
 
 #include "sphdrp/design/nlopt_solver.hpp"
 #include "sphdrp/design/shape_model.hpp"
+#include "sphdrp/dispersion/fully_discrete.hpp"
 #include "sphdrp/dispersion/gradient_operator.hpp"
 #include "sphdrp/dispersion/modified_wavenumber.hpp"
 #include "sphdrp/dispersion/spectral_radius.hpp"
@@ -32,7 +33,9 @@ constexpr double pi = 3.14159265358979323846;
 // must hold between them too.
 constexpr double criterion_margin = 0.03;
 constexpr double robust_criterion_margin = 0.15;
-constexpr int criterion_samples = 120; // u_i = i / n, i = 1..n, per direction and q sample
+constexpr int criterion_samples = 120;
+// A fully discrete design keeps C <= stability_margin C_max on the sampled Brillouin zone.
+constexpr double stability_margin = 0.98; // u_i = i / n, i = 1..n, per direction and q sample
 
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
@@ -198,6 +201,11 @@ public:
       for (double qs : robust_q_samples(q_, *r.robust_q)) // the samples the result is judged on
         if (std::abs(qs - q_) > 1e-12 * q_) q_samples_.push_back(make_sample(qs));
     zone_ = zone_samples(lattice_);
+    symbol_bound_ = r.max_symbol_norm;
+    if (r.integrator) {
+      const double stable = stability_margin * stability_limit_nu(*r.integrator) / r.cfl;
+      symbol_bound_ = symbol_bound_ ? std::min(*symbol_bound_, stable) : stable;
+    }
     for (int i = 0; i < 80; ++i) nonneg_t_.push_back(kappa_ * i / 80.0);
   }
 
@@ -227,7 +235,7 @@ public:
       p = least_squares(*eta);
     }
 
-    const bool need_nlopt = req_.objective != ObjectiveKind::tam_webb || req_.nonneg || req_.max_symbol_norm;
+    const bool need_nlopt = req_.objective != ObjectiveKind::tam_webb || req_.nonneg || symbol_bound_;
     if (need_nlopt) {
       algorithm = to_string(req_.algorithm);
       std::mt19937_64 rng(req_.seed);
@@ -245,7 +253,7 @@ public:
         const detail::RunResult rr = optimise(ps, *eta);
         evaluations += rr.evaluations;
         std::vector<double> pr(rr.x.begin(), rr.x.begin() + np_);
-        const bool feasible = rr.max_violation <= 1e-6;
+        const bool feasible = acceptable(rr);
         const Worst wr = feasible ? worst_case(pr) : Worst{-1.0, q_, 0.0, 0.0};
         const double sc = wr.kstar;
         say(fmt::format("design: start {}/{}: NLopt {} {} after {} evaluations, violation {:.2g}, surrogate {:.4f}, measured k*dx = {:.4f} "
@@ -258,7 +266,7 @@ public:
           best_worst = wr;
         }
       }
-      if (best_run.max_violation > 1e-6)
+      if (!acceptable(best_run))
         throw std::runtime_error(fmt::format(
             "design: the constraints cannot be met: NLopt {} ended with status {} ({}) and the constraint set '{}' "
             "violated by {:.3g} after {} start(s)",
@@ -296,7 +304,7 @@ public:
           const detail::RunResult rr = optimise(p, *eta);
           evaluations += rr.evaluations;
           std::vector<double> pr(rr.x.begin(), rr.x.begin() + np_);
-          const Worst wr = rr.max_violation <= 1e-6 ? worst_case(pr) : Worst{-1.0, q_, 0.0, 0.0};
+          const Worst wr = acceptable(rr) ? worst_case(pr) : Worst{-1.0, q_, 0.0, 0.0};
           const double sc = wr.kstar;
           say(fmt::format("design: exchange round {}: worst case k*dx {:.4f} at q = {:.6g}, theta = {:.4g} deg; "
                           "re-optimised: NLopt {}, measured k*dx = {:.4f} ({:.1f} s)",
@@ -336,7 +344,18 @@ public:
     f.objective.consistency = req_.consistency;
     f.objective.nonneg = req_.nonneg;
     f.objective.max_symbol_norm = req_.max_symbol_norm;
-    f.achieved = measure(out.kernel, q_, lattice_, req_.criterion, req_.tol, req_.form);
+    if (req_.integrator) {
+      f.objective.integrator = sphdrp::to_string(*req_.integrator);
+      f.objective.cfl = req_.cfl;
+      f.objective.accumulated = req_.accumulated;
+    }
+    f.achieved =
+        measure(out.kernel, q_, lattice_, req_.criterion, req_.tol, req_.form, req_.integrator, req_.cfl, req_.accumulated);
+    if (req_.integrator && *f.achieved.cfl_limit < req_.cfl)
+      throw std::runtime_error(fmt::format(
+          "design: the designed kernel is unstable at --cfl {}: its exact limit is C_max = {:.6g} for {} (max |Ghat| dx "
+          "= {:.6g} exceeds the sampled bound between the Brillouin-zone samples)",
+          req_.cfl, *f.achieved.cfl_limit, sphdrp::to_string(*req_.integrator), f.achieved.max_symbol_norm));
     if (robust_) {
       f.achieved.robust_q_samples = robust_q_samples(q_, *req_.robust_q);
       double mn = std::numeric_limits<double>::infinity();
@@ -379,11 +398,26 @@ private:
 
   double measure_kstar(const Kernel& k, double qh) const {
     const GradientOperator op = sph_gradient(k, qh, lattice_);
+    if (req_.integrator) return fully_discrete_measure(op, lattice_).point.kstar_dx;
     DeviationSettings s;
     s.criterion = req_.criterion;
     s.tol = req_.tol;
     if (dim_ == 1) return deviating_point(op, Vec3{1.0, 0.0, 0.0}, req_.form, s).kstar_dx;
     return deviating_point_all_directions(op, lattice_, req_.form, s).point.kstar_dx;
+  }
+
+  DirectionalMinimum fully_discrete_measure(const GradientOperator& op, const Lattice& lattice) const {
+    return req_.accumulated
+               ? fully_discrete_reach_all_directions(op, lattice, req_.form, *req_.integrator, req_.cfl, req_.tol)
+               : fully_discrete_deviating_point_all_directions(op, lattice, req_.form, *req_.integrator, req_.cfl, req_.tol);
+  }
+
+  // A local run's end point is a candidate when every constraint holds to 1e-6, or when only
+  // the sampled criterion is violated, by at most 1 % of its scaled bound: the surrogate holds
+  // the criterion to tol (1 - margin) with a margin of 3 % or more, and every candidate is then
+  // measured by the core against tol itself.
+  static bool acceptable(const detail::RunResult& rr) {
+    return rr.max_violation <= 1e-6 || (rr.worst_constraint == "criterion" && rr.max_violation <= 1e-2);
   }
 
   // What the design is judged by: k*dx at the design q, or its minimum over the band's samples.
@@ -403,7 +437,8 @@ private:
     for (double qh : qs) {
       const GradientOperator op = sph_gradient(k, qh, lattice_);
       DirectionalMinimum m;
-      if (dim_ == 1) m.point = deviating_point(op, Vec3{1.0, 0.0, 0.0}, req_.form, s);
+      if (req_.integrator) m = fully_discrete_measure(op, lattice_);
+      else if (dim_ == 1) m.point = deviating_point(op, Vec3{1.0, 0.0, 0.0}, req_.form, s);
       else m = deviating_point_all_directions(op, lattice_, req_.form, s);
       if (m.point.kstar_dx < w.kstar) w = {m.point.kstar_dx, qh, m.theta_deg, m.elevation_deg};
     }
@@ -419,7 +454,7 @@ private:
         for (double x = 0.005; x < best; x += 0.005) {
           const SymbolAt sa = symbol(s, vol_, d.e, x, p.data(), np_, nullptr);
           const double kbar = req_.form == SymbolForm::acoustic && dim_ > 1 ? std::sqrt(dot(sa.g, sa.g)) : dot(d.e, sa.g);
-          const double c = req_.criterion == Criterion::phase ? kbar / x - 1.0 : kbar - x;
+          const double c = criterion_at(kbar, 0.0, x).c;
           if (std::abs(c) > req_.tol) {
             best = x;
             break;
@@ -427,6 +462,40 @@ private:
         }
       }
     return best;
+  }
+
+  // The criterion's value c at k dx = x for the symbol value kbar (slope dkbar = d kbar/dx),
+  // with dc/dkbar and the total dc/dx:
+  //   abs kbar - x;  phase kbar/x - 1;
+  //   fully discrete  theta(C kbar)/(C x) - 1, dc/dkbar = theta'(C kbar)/x.
+  struct CriterionAt {
+    double c = 0.0, dc_dkbar = 1.0, dcdx = 0.0;
+  };
+  [[nodiscard]] CriterionAt criterion_at(double kbar, double dkbar, double x) const {
+    CriterionAt out;
+    if (req_.integrator) {
+      const double C = req_.cfl, nu = C * kbar;
+      const double th = discrete_phase(*req_.integrator, nu);
+      const double dth = std::min(discrete_phase_derivative(*req_.integrator, nu), 1e6);
+      out.c = th / (C * x) - 1.0;
+      out.dc_dkbar = dth / x;
+      out.dcdx = dth * dkbar / x - th / (C * x * x);
+    } else if (req_.criterion == Criterion::phase) {
+      out.c = kbar / x - 1.0;
+      out.dc_dkbar = 1.0 / x;
+      out.dcdx = (dkbar * x - kbar) / (x * x);
+    } else {
+      out.c = kbar - x;
+      out.dc_dkbar = 1.0;
+      out.dcdx = dkbar - 1.0;
+    }
+    return out;
+  }
+
+  // The symbol value the integrated error aims at: x, or for a fully discrete design the kbar
+  // that makes the scheme exact, inverse_discrete_phase(C x) / C.
+  [[nodiscard]] double target_symbol(double x) const {
+    return req_.integrator ? inverse_discrete_phase(*req_.integrator, req_.cfl * x) / req_.cfl : x;
   }
 
   // Consistency: first moment sum_j o_jx w_jx at the design q equals 1 (affine in p).
@@ -458,9 +527,10 @@ private:
         const Vec3& e = directions_[k].e;
         for (int i = 0; i < nx; ++i) {
           const double x = eta * (i + 0.5) / nx;
+          const double t = target_symbol(x);
           const SymbolAt g0 = symbol(s, vol_, e, x, zero.data(), np_, &dgdp); // offset part
           if (req_.form == SymbolForm::acoustic && dim_ > 1) {
-            Vec3 target{x * e[0] - g0.g[0], x * e[1] - g0.g[1], x * e[2] - g0.g[2]};
+            Vec3 target{t * e[0] - g0.g[0], t * e[1] - g0.g[1], t * e[2] - g0.g[2]};
             for (int a = 0; a < np_; ++a) {
               qf.b(a) += wq * dot(dgdp[static_cast<std::size_t>(a)], target);
               for (int c = 0; c < np_; ++c)
@@ -468,7 +538,7 @@ private:
             }
             qf.c += wq * dot(target, target);
           } else {
-            const double target = x - dot(e, g0.g);
+            const double target = t - dot(e, g0.g);
             for (int a = 0; a < np_; ++a) {
               const double fa = dot(e, dgdp[static_cast<std::size_t>(a)]);
               qf.b(a) += wq * fa * target;
@@ -643,7 +713,7 @@ private:
                                    }
                                  }});
     }
-    if (req_.max_symbol_norm) {
+    if (symbol_bound_) {
       pr.inequalities.push_back({static_cast<unsigned>(zone_.size()), "max_symbol_norm",
                                  [this, n](const double* x, double* r, double* g) { zone_constraint(x, r, g, n); }});
     }
@@ -674,15 +744,11 @@ private:
             kbar = dot(d.e, sa.g);
             dkbar = dot(d.e, sa.dg);
           }
-          double c = 0.0, dcdx = 0.0, scale = 1.0;
-          if (req_.criterion == Criterion::phase) {
-            c = kbar / xx - 1.0;
-            dcdx = (dkbar * xx - kbar) / (xx * xx);
-            scale = 1.0 / xx;
-          } else {
-            c = kbar - xx;
-            dcdx = dkbar - 1.0;
-          }
+          const CriterionAt ca = criterion_at(kbar, dkbar, xx);
+          // --accumulated: u c <= tol (the error accumulated by the wave at x = X u, relative to
+          // the band's top X); d(u c)/dX = u^2 c'(X u).
+          const double wgt = req_.accumulated ? u : 1.0;
+          const double c = wgt * ca.c, dcdx = wgt * ca.dcdx, scale = wgt * ca.dc_dkbar;
           r[row] = c / tau - 1.0;
           r[row + 1] = -c / tau - 1.0;
           if (g != nullptr) {
@@ -703,7 +769,7 @@ private:
   // |Ghat(k_s)|^2 / L^2 - 1 <= 0 on the Brillouin-zone samples at the design q.
   void zone_constraint(const double* x, double* r, double* g, int n) const {
     const QSample& s = q_samples_.front();
-    const double L2 = *req_.max_symbol_norm * *req_.max_symbol_norm;
+    const double L2 = *symbol_bound_ * *symbol_bound_;
     for (std::size_t z = 0; z < zone_.size(); ++z) {
       Vec3 G{};
       std::vector<Vec3> dG(static_cast<std::size_t>(np_), Vec3{});
@@ -738,6 +804,7 @@ private:
   std::vector<QSample> q_samples_;
   std::vector<Vec3> zone_;
   std::vector<double> nonneg_t_;
+  std::optional<double> symbol_bound_; ///< max |Ghat| dx imposed on the zone samples
 };
 
 } // namespace
@@ -785,6 +852,17 @@ void validate(const DesignRequest& r) {
     throw std::invalid_argument(fmt::format("--robust-q: {} must be finite and in (0, 0.2]", *r.robust_q));
   if (r.max_symbol_norm && (!std::isfinite(*r.max_symbol_norm) || !(*r.max_symbol_norm > 0.0)))
     throw std::invalid_argument(fmt::format("--max-symbol-norm: {} must be finite and > 0", *r.max_symbol_norm));
+  if (r.integrator) {
+    if (!std::isfinite(r.cfl) || !(r.cfl > 0.0) || !(r.cfl <= 10.0))
+      throw std::invalid_argument(fmt::format("--cfl: {} must be finite and in (0, 10] (c0 dt/dx)", r.cfl));
+    if (r.criterion != Criterion::phase)
+      throw std::invalid_argument("--criterion: a fully discrete design (--integrator) bounds the phase speed: use phase");
+    if (r.lattice == LatticeKind::cubic)
+      throw std::invalid_argument("--integrator: fully discrete designs are for the line, square and hex lattices");
+    if (r.robust_q) throw std::invalid_argument("--integrator: not combined with --robust-q");
+  }
+  if (r.accumulated && !r.integrator)
+    throw std::invalid_argument("--accumulated: only with --integrator (a fully discrete design)");
   if (r.starts < 1 || r.starts > 1000) throw std::invalid_argument(fmt::format("--starts: {} must be in 1..1000", r.starts));
   if (r.max_evaluations < 10 || r.max_evaluations > 10000000)
     throw std::invalid_argument(fmt::format("--max-evaluations: {} must be in 10..1e7", r.max_evaluations));
@@ -805,7 +883,7 @@ std::vector<double> robust_q_samples(double q, double delta, int n) {
 }
 
 KernelAchieved measure(const Kernel& kernel, double q, const Lattice& lattice, Criterion criterion, double tol,
-                       SymbolForm form) {
+                       SymbolForm form, std::optional<Integrator> integrator, double cfl, bool accumulated) {
   KernelAchieved a;
   a.criterion = sphdrp::to_string(criterion);
   a.tol = tol;
@@ -814,7 +892,13 @@ KernelAchieved measure(const Kernel& kernel, double q, const Lattice& lattice, C
   DeviationSettings s;
   s.criterion = criterion;
   s.tol = tol;
-  if (lattice.dim() == 1) {
+  if (integrator) {
+    const DirectionalMinimum m = accumulated
+                                     ? fully_discrete_reach_all_directions(op, lattice, form, *integrator, cfl, tol)
+                                     : fully_discrete_deviating_point_all_directions(op, lattice, form, *integrator, cfl, tol);
+    a.kstar_dx = m.point.kstar_dx;
+    a.theta_deg = m.theta_deg;
+  } else if (lattice.dim() == 1) {
     a.kstar_dx = deviating_point(op, Vec3{1.0, 0.0, 0.0}, form, s).kstar_dx;
   } else {
     const DirectionalMinimum m = deviating_point_all_directions(op, lattice, form, s);
@@ -824,6 +908,7 @@ KernelAchieved measure(const Kernel& kernel, double q, const Lattice& lattice, C
   }
   a.ppw = a.kstar_dx > 0.0 ? 2.0 * pi / a.kstar_dx : 0.0;
   a.max_symbol_norm = max_symbol_norm(op, lattice);
+  if (integrator) a.cfl_limit = stability_limit_cfl(*integrator, a.max_symbol_norm);
   a.neighbours = static_cast<int>(lattice.neighbours(kernel.support_radius(q)).size());
   a.small_k_slope = ModifiedWavenumber(op, Vec3{1.0, 0.0, 0.0}, SymbolForm::directional).small_k_slope();
   return a;

@@ -44,6 +44,7 @@
 #include <string>
 
 #include "sphdrp/dispersion/deviating_point.hpp"
+#include "sphdrp/dispersion/time_integrator.hpp"
 #include "sphdrp/kernels/kernel.hpp"
 #include "sphdrp/kernels/kernel_file.hpp"
 #include "sphdrp/lattice/lattice.hpp"
@@ -73,6 +74,20 @@ struct DesignRequest {
   bool consistency = true;
   bool nonneg = false;
   std::optional<double> max_symbol_norm; ///< impose max |Ghat| dx <= this
+  /// Fully discrete design (--integrator, --cfl): the criterion bounds the phase speed of the
+  /// SPH symbol marched by this integrator at CFL number `cfl` = c0 dt/dx,
+  ///   |theta(C kbar dx) / (C k dx) - 1| <= tol   (fully_discrete.hpp),
+  /// the tam-webb target becomes kbar dx = inverse_discrete_phase(C k dx) / C, and stability at
+  /// that C is imposed: max |Ghat| dx <= 0.98 nu_max / C on the sampled Brillouin zone (checked
+  /// exactly afterwards: C <= C_max). Criterion phase only; 1D and 2D lattices.
+  std::optional<Integrator> integrator;
+  double cfl = 0.0;
+  /// With an integrator: bound the phase error accumulated over a fixed distance by every wave
+  /// of the band instead of the relative speed error at every k (--accumulated):
+  ///   x |c_num(x)/c0 - 1| <= tol X  for 0 < x <= X,
+  /// the resolution planner's error model with tol = E / (D k_max); the result's k*dx is the
+  /// reach (fully_discrete_reach), not the deviating point.
+  bool accumulated = false;
   Algorithm algorithm = Algorithm::slsqp;
   int starts = 4;                 ///< multi-start count (kstar, minimax)
   std::uint64_t seed = 1;
@@ -100,8 +115,11 @@ struct DesignResult {
 
 /// Measures a kernel the way design results are reported: k*dx (minimum over directions in
 /// 2D/3D), PPW, largest |Ghat| dx, neighbours, small-k slope at q on `lattice`.
+/// With `integrator` set, k*dx is the fully discrete one at CFL `cfl`
+/// (fully_discrete_deviating_point_all_directions) and cfl_limit is set.
 [[nodiscard]] KernelAchieved measure(const Kernel& kernel, double q, const Lattice& lattice, Criterion criterion,
-                                     double tol, SymbolForm form);
+                                     double tol, SymbolForm form, std::optional<Integrator> integrator = std::nullopt,
+                                     double cfl = 0.0, bool accumulated = false);
 
 /// k*dx at q_l = q (1 + DELTA (2 l / (n - 1) - 1)), l = 0..n-1 (the band's samples).
 [[nodiscard]] std::vector<double> robust_q_samples(double q, double delta, int n = 9);

@@ -161,6 +161,15 @@ KernelFile parse(const json& j, const std::string& origin) {
   f.objective.consistency = rd.boolean(obj, "objective", "consistency");
   f.objective.nonneg = rd.boolean(obj, "objective", "nonneg");
   f.objective.max_symbol_norm = rd.optional_number(obj, "objective", "max_symbol_norm");
+  if (const json* v = rd.optional_member(obj, "integrator"); v != nullptr) {
+    const std::string name = rd.string(obj, "objective", "integrator");
+    if (name != "leapfrog" && name != "rk4") fail(origin, "objective.integrator", "must be leapfrog or rk4, got " + name);
+    f.objective.integrator = name;
+    f.objective.cfl = rd.optional_number(obj, "objective", "cfl");
+    if (rd.optional_member(obj, "accumulated") != nullptr) f.objective.accumulated = rd.boolean(obj, "objective", "accumulated");
+    if (!f.objective.cfl || !(*f.objective.cfl > 0.0))
+      fail(origin, "objective.cfl", "must be a number > 0 when objective.integrator is set");
+  }
 
   const json& ach = rd.member(j, "", "achieved");
   f.achieved.criterion = rd.string(ach, "achieved", "criterion");
@@ -171,6 +180,7 @@ KernelFile parse(const json& j, const std::string& origin) {
   f.achieved.theta_deg = rd.number(ach, "achieved", "theta_deg");
   f.achieved.elevation_deg = rd.number(ach, "achieved", "elevation_deg");
   f.achieved.max_symbol_norm = rd.number(ach, "achieved", "max_symbol_norm");
+  f.achieved.cfl_limit = rd.optional_number(ach, "achieved", "cfl_limit");
   f.achieved.neighbours = static_cast<int>(rd.integer(ach, "achieved", "neighbours"));
   f.achieved.small_k_slope = rd.number(ach, "achieved", "small_k_slope");
   f.achieved.robust_min_kstar_dx = rd.optional_number(ach, "achieved", "robust_min_kstar_dx");
@@ -267,6 +277,11 @@ std::string to_json(const KernelFile& f) {
   o["consistency"] = f.objective.consistency;
   o["nonneg"] = f.objective.nonneg;
   o["max_symbol_norm"] = f.objective.max_symbol_norm ? json(*f.objective.max_symbol_norm) : json(nullptr);
+  if (f.objective.integrator) {
+    o["integrator"] = *f.objective.integrator;
+    o["cfl"] = f.objective.cfl ? json(*f.objective.cfl) : json(nullptr);
+    o["accumulated"] = f.objective.accumulated;
+  }
   j["objective"] = o;
   json a;
   a["criterion"] = f.achieved.criterion;
@@ -277,6 +292,7 @@ std::string to_json(const KernelFile& f) {
   a["theta_deg"] = f.achieved.theta_deg;
   a["elevation_deg"] = f.achieved.elevation_deg;
   a["max_symbol_norm"] = f.achieved.max_symbol_norm;
+  if (f.achieved.cfl_limit) a["cfl_limit"] = *f.achieved.cfl_limit;
   a["neighbours"] = f.achieved.neighbours;
   a["small_k_slope"] = f.achieved.small_k_slope;
   a["robust_min_kstar_dx"] = f.achieved.robust_min_kstar_dx ? json(*f.achieved.robust_min_kstar_dx) : json(nullptr);

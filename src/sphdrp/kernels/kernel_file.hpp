@@ -33,6 +33,11 @@ struct KernelObjective {
   bool consistency = true;        ///< small-k slope exactly 1 at the design q
   bool nonneg = false;            ///< w >= 0 imposed
   std::optional<double> max_symbol_norm; ///< imposed bound on max |Ghat| dx
+  /// Fully discrete design: the time integrator ("leapfrog", "rk4") and CFL number c0 dt/dx
+  /// whose phase speed the criterion bounds (absent: the semi-discrete symbol).
+  std::optional<std::string> integrator;
+  std::optional<double> cfl;
+  bool accumulated = false; ///< tol bounds x |c_num/c0 - 1| / X (the band's accumulated error)
 };
 
 /// What the kernel achieves at its design q and lattice, measured by the core library.
@@ -45,6 +50,7 @@ struct KernelAchieved {
   double theta_deg = 0.0;         ///< minimising direction
   double elevation_deg = 0.0;
   double max_symbol_norm = 0.0;   ///< max over the Brillouin zone of |Ghat| dx
+  std::optional<double> cfl_limit; ///< fully discrete designs: the exact C_max of objective.integrator
   int neighbours = 0;             ///< particles inside the support, the particle excluded
   double small_k_slope = 1.0;     ///< lim kbar/k along x
   std::optional<double> robust_min_kstar_dx; ///< min k*dx over the q band (robust designs)
