@@ -1,4 +1,5 @@
-# sphdrp_duct_bench (issue 4, "Targets"): the duct solver on about 10^6 particles, assembled
+# sphdrp_duct_bench (issue 4, "Targets"; issue 6 adds single precision): the duct solver on about
+# 10^6 particles, assembled (double and single precision)
 # against naive operator, with a STREAM-style triad in the same run. benchmark::benchmark,
 # OpenMP (the triad's threads) and fmt are PRIVATE: only this program uses them.
 if(TARGET sphdrp_acoustics)
