@@ -156,12 +156,171 @@ Setting evaluate_setting(const Problem& pr, const KernelChoice& choice, double q
   return s;
 }
 
+namespace {
+
+// Cheapest X (largest k_max dx) with E(X) <= E_max for one (operator, integrator, C): the
+// largest sample of x meeting it, then 12 bisections towards the next sample.
+std::optional<std::pair<double, double>> cheapest_x(const ModifiedWavenumber& mw, Integrator integ, double cfl,
+                                                   const std::vector<double>& x, const std::vector<double>& error,
+                                                   double kdx_min, double e_max, double dk, int samples) {
+  std::optional<std::size_t> jbest;
+  for (std::size_t j = 0; j < x.size(); ++j)
+    if (x[j] >= kdx_min * (1 - 1e-12) && error[j] <= e_max) jbest = j;
+  if (!jbest) return std::nullopt;
+  double lo = x[*jbest], elo = error[*jbest];
+  if (*jbest + 1 < x.size()) {
+    double hi = x[*jbest + 1];
+    for (int it = 0; it < 12; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const double e = predicted_phase_error(mw, integ, cfl, mid, dk, samples);
+      if (e <= e_max) {
+        lo = mid;
+        elo = e;
+      } else {
+        hi = mid;
+      }
+    }
+  }
+  return std::make_pair(lo, elo);
+}
+
+// E at every sample x_j (running maximum, as the grid does).
+std::vector<double> error_curve(const ModifiedWavenumber& mw, Integrator integ, double cfl, const std::vector<double>& x,
+                                double dk) {
+  std::vector<double> e(x.size());
+  double running = 0.0;
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    const FullyDiscretePoint p = fully_discrete_point(mw, integ, cfl, x[j]);
+    running = std::max(running, x[j] * std::abs(p.phase_velocity - 1.0));
+    e[j] = dk * running / x[j];
+  }
+  return e;
+}
+
+// The refinement (planner.hpp): a pattern search over (q, f = C/C_max) from each kernel
+// choice's and integrator's cheapest grid setting. Trials move by (+-dq, +-df) and the four
+// diagonals; when none is cheaper the steps halve, down to 1e-4 (q) and 1e-4 (f).
+template <class MakeSetting>
+void refine(PlanResult& res, const Problem& pr, const PlanOptions& opt, const std::vector<KernelChoice>& choices,
+            const std::vector<Operator>& ops, const std::vector<std::vector<Combo>>& combos,
+            const std::vector<double>& x, const MakeSetting& make_setting) {
+  const Lattice lattice(pr.lattice);
+  const double dk = pr.k_max() * pr.distance;
+  struct Start {
+    std::size_t choice;
+    Integrator integ;
+    double q, f, wall;
+  };
+  std::vector<Start> starts;
+  for (std::size_t i = 0; i < ops.size(); ++i)
+    for (const Combo& cb : combos[i]) {
+      const auto bx = cheapest_x(*ops[i].mw, cb.integrator, cb.cfl, x, cb.error, opt.kdx_min, pr.max_phase_error, dk,
+                                 opt.samples);
+      if (!bx) continue;
+      const Setting s = make_setting(ops[i].choice, ops[i].q, cb.integrator, cb.cfl, cb.fraction, cb.limit,
+                                     ops[i].neighbours, ops[i].slope, bx->first, bx->second);
+      auto it = std::find_if(starts.begin(), starts.end(), [&](const Start& st) {
+        return st.choice == ops[i].choice && st.integ == cb.integrator;
+      });
+      if (it == starts.end()) starts.push_back({ops[i].choice, cb.integrator, ops[i].q, cb.fraction, s.predicted_wall_s});
+      else if (s.predicted_wall_s < it->wall) *it = {ops[i].choice, cb.integrator, ops[i].q, cb.fraction, s.predicted_wall_s};
+    }
+
+  std::vector<std::optional<Setting>> found(starts.size());
+  std::vector<std::size_t> trials(starts.size(), 0);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k = next++; k < starts.size(); k = next++) {
+      const Start& st = starts[k];
+      const KernelChoice& ch = choices[st.choice];
+      const double q_lo = *std::min_element(ch.q_values.begin(), ch.q_values.end());
+      const double q_hi = *std::max_element(ch.q_values.begin(), ch.q_values.end());
+      struct Op {
+        ModifiedWavenumber mw;
+        double limit;
+        int neighbours;
+        double slope;
+      };
+      std::map<double, std::optional<Op>> cache;
+      auto op_at = [&](double q) -> const std::optional<Op>& {
+        auto it = cache.find(q);
+        if (it != cache.end()) return it->second;
+        std::optional<Op> o;
+        try {
+          const GradientOperator g = with_correction(sph_gradient(ch.kernel, q, lattice), ch.correction);
+          const StabilityReport rep = stability_report(g, lattice);
+          double limit = 0.0;
+          for (const auto& l : rep.limits)
+            if (l.integrator == st.integ) limit = l.cfl_max;
+          ModifiedWavenumber mw(g, pr.direction, SymbolForm::acoustic);
+          const double slope = mw.small_k_slope();
+          o.emplace(Op{std::move(mw), limit, static_cast<int>(g.offsets.size()), slope});
+        } catch (const std::exception&) {
+        }
+        return cache.emplace(q, std::move(o)).first->second;
+      };
+      auto trial = [&](double q, double f) -> std::optional<Setting> {
+        ++trials[k];
+        const auto& o = op_at(q);
+        if (!o) return std::nullopt;
+        const double cfl = f * o->limit;
+        const auto bx = cheapest_x(o->mw, st.integ, cfl, x, error_curve(o->mw, st.integ, cfl, x, dk), opt.kdx_min,
+                                   pr.max_phase_error, dk, opt.samples);
+        if (!bx) return std::nullopt;
+        return make_setting(st.choice, q, st.integ, cfl, f, o->limit, o->neighbours, o->slope, bx->first, bx->second);
+      };
+      double q = st.q, f = std::min(st.f, opt.max_cfl_fraction);
+      std::optional<Setting> best = trial(q, f);
+      if (!best) continue;
+      const bool move_q = q_hi > q_lo;
+      double dq = move_q ? 0.025 : 0.0, df = 0.05;
+      for (int it = 0; it < 200 && (df > 1e-4 || dq > 1e-4); ++it) {
+        std::optional<Setting> step;
+        for (int a = -1; a <= 1; ++a)
+          for (int b = -1; b <= 1; ++b) {
+            if ((a == 0 && b == 0) || (!move_q && a != 0)) continue;
+            const double qn = std::clamp(q + a * dq, q_lo, q_hi), fn = std::clamp(f + b * df, 0.01, opt.max_cfl_fraction);
+            if (qn == q && fn == f) continue;
+            const auto s = trial(qn, fn);
+            if (s && s->predicted_wall_s < (step ? step->predicted_wall_s : best->predicted_wall_s) * (1 - 1e-9)) step = s;
+          }
+        if (step) {
+          best = step;
+          q = step->q;
+          f = step->cfl_fraction;
+        } else {
+          dq *= 0.5;
+          df *= 0.5;
+        }
+      }
+      found[k] = best;
+    }
+  };
+  unsigned nt = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  nt = std::min<unsigned>(nt, static_cast<unsigned>(std::max<std::size_t>(1, starts.size())));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < nt; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    res.refinement_trials += trials[k];
+    if (!found[k]) continue;
+    const Setting& s = *found[k];
+    if (!res.recommendation || s.predicted_wall_s < res.recommendation->predicted_wall_s) res.recommendation = s;
+    if (s.builtin && (!res.best_builtin || s.predicted_wall_s < res.best_builtin->predicted_wall_s)) res.best_builtin = s;
+  }
+}
+
+} // namespace
+
 PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
   pr.validate();
   require(std::isfinite(opt.kdx_min) && opt.kdx_min > 0 && opt.kdx_min < pi, "--kdx-min", opt.kdx_min,
           "in (0, pi)");
   for (double f : opt.cfl_fractions)
     require(std::isfinite(f) && f > 0 && f <= 1, "--cfl-fractions", f, "in (0, 1]");
+  require(std::isfinite(opt.max_cfl_fraction) && opt.max_cfl_fraction > 0 && opt.max_cfl_fraction <= 1,
+          "--max-cfl-fraction", opt.max_cfl_fraction, "in (0, 1]");
   if (opt.integrators.empty()) throw std::invalid_argument("--integrators: at least one integrator");
   const std::vector<KernelChoice> choices = opt.kernels.empty() ? builtin_choices() : opt.kernels;
   const Lattice lattice(pr.lattice);
@@ -219,30 +378,35 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
   res.cost_provenance = opt.cost.provenance;
   const double measure = pr.domain_measure(), span = pr.effective_time_span();
   const int dim = lattice.dim();
-  auto make = [&](const Combo& cb, double X, double err) {
-    const Operator& o = ops[cb.op];
-    const KernelChoice& ch = choices[o.choice];
+  // A setting from its kernel choice, q, integrator, C and k_max dx = X.
+  auto make_setting = [&](std::size_t choice, double q, Integrator integ, double cfl, double fraction, double limit,
+                          int neighbours, double slope, double X, double err) {
+    const KernelChoice& ch = choices[choice];
     Setting s;
     s.kernel = ch.label();
     s.kernel_source = ch.name;
     s.correction = ch.correction;
     s.builtin = ch.builtin;
-    s.q = o.q;
-    s.integrator = cb.integrator;
-    s.cfl = cb.cfl;
-    s.cfl_fraction = cb.fraction;
-    s.cfl_limit = cb.limit;
+    s.q = q;
+    s.integrator = integ;
+    s.cfl = cfl;
+    s.cfl_fraction = fraction;
+    s.cfl_limit = limit;
     s.kdx_max = X;
     s.dx = X / pr.k_max();
-    s.dt = cb.cfl * s.dx / pr.c0;
+    s.dt = cfl * s.dx / pr.c0;
     s.ppw = 2 * pi / X;
-    s.neighbours = o.neighbours;
+    s.neighbours = neighbours;
     s.particles = measure / std::pow(s.dx, dim);
     s.steps = std::ceil(span / s.dt);
-    s.small_k_slope = o.slope;
+    s.small_k_slope = slope;
     s.predicted_error = err;
-    s.predicted_wall_s = opt.cost.wall_time(s.particles, s.steps, s.neighbours, cb.integrator);
+    s.predicted_wall_s = opt.cost.wall_time(s.particles, s.steps, s.neighbours, integ);
     return s;
+  };
+  auto make = [&](const Combo& cb, double X, double err) {
+    const Operator& o = ops[cb.op];
+    return make_setting(o.choice, o.q, cb.integrator, cb.cfl, cb.fraction, cb.limit, o.neighbours, o.slope, X, err);
   };
 
   // Pool of (wall, error) over every combination and grid X >= kdx_min; Pareto front.
@@ -320,6 +484,7 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
   };
   res.recommendation = cheapest(false);
   res.best_builtin = cheapest(true);
+  if (opt.refine) refine(res, pr, opt, choices, ops, combos, x, make_setting);
 
   // Why kernel choices fail: the smallest floor D k_max |s - 1| over their q values.
   for (std::size_t c = 0; c < choices.size(); ++c) {

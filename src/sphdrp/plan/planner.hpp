@@ -20,6 +20,13 @@
 // correction; designed kernels from files at their design q) x q x integrator x CFL fraction;
 // for each, X from kdx_min to pi. The recommendation is the cheapest setting with E <= E_max:
 // for each combination the largest X that meets it (the sampled E, then bisection on X).
+// Refinement: the grid is only a start. For every kernel choice and integrator the cheapest
+// grid setting is refined by a pattern search over (q, C/C_max) (q fixed for a designed kernel;
+// C/C_max <= max_cfl_fraction), each trial again the cheapest X meeting E_max. Without it the
+// answer depends on the grid: near the stability limit the leapfrog's phase lead cancels a
+// built-in kernel's lag over the band, and the cheapest built-in setting sits in a narrow
+// valley of (q, C) (quintic q = 0.96 at 0.99 C_max: 26 PPW, where the 0.05 x 0.1 grid found
+// q = 0.95 at 0.9 C_max and 43.5 PPW, five times the cost).
 
 #include <optional>
 #include <string>
@@ -71,7 +78,9 @@ struct KernelChoice {
 struct PlanOptions {
   std::vector<KernelChoice> kernels;  ///< empty: builtin_choices()
   std::vector<Integrator> integrators{Integrator::leapfrog, Integrator::rk4};
-  std::vector<double> cfl_fractions{0.1, 0.2, 0.3, 0.5, 0.7, 0.9};
+  std::vector<double> cfl_fractions{0.1, 0.2, 0.3, 0.5, 0.7, 0.9, 0.95, 0.99};
+  double max_cfl_fraction = 0.99; ///< upper bound of C/C_max in the refinement, in (0, 1]
+  bool refine = true;             ///< pattern search around each choice's cheapest grid setting
   double kdx_min = 0.01; ///< smallest k_max dx enumerated (628 points per wavelength)
   int samples = 160;     ///< geometric x samples between kdx_min / 10 and pi
   CostModel cost;
@@ -116,6 +125,7 @@ struct PlanResult {
   std::optional<double> speedup_vs_builtin;
   std::vector<Infeasible> infeasible;     ///< one line per kernel choice (the smallest floor over q)
   std::size_t combinations = 0;
+  std::size_t refinement_trials = 0;      ///< settings evaluated by the refinement
   std::string cost_provenance;
 };
 
