@@ -2,7 +2,7 @@
 sphdrp_add_test(sphdrp_planner_test SOURCES planner_test.cpp LIBS sphdrp::plan)
 sphdrp_add_test(sphdrp_plan_refinement_test SOURCES refinement_test.cpp LIBS sphdrp::plan)
 # The duct validation's phase measurement (engineer "validation").
-sphdrp_add_test(sphdrp_validation_test SOURCES validation_test.cpp LIBS sphdrp::plan)
+sphdrp_add_test(sphdrp_validation_test SOURCES validation_test.cpp LIBS sphdrp::plan sphdrp::acoustics)
 # Stability at the extremes on the duct solver (uses the designed kernel in tests/plan/data).
 sphdrp_add_test(sphdrp_stability_extremes_test SOURCES stability_extremes_test.cpp LIBS sphdrp::acoustics)
 # Smoke tests of `sphdrp stability` and `sphdrp plan` (exit status and a key of the output).

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sphdrp/acoustics/duct_solver.hpp"
 #include "sphdrp/dispersion/fully_discrete.hpp"
 
 namespace sphdrp::plan {
@@ -82,6 +83,39 @@ TEST(CrossSpectrumPhase, DelayedCopyReturnsOmegaTau) {
   double worst = 0.0;
   for (std::size_t m = 0; m < omega.size(); ++m) worst = std::max(worst, std::abs(cut[m] - omega[m] * (tau - delay)));
   EXPECT_GT(worst, 1e-2);
+}
+
+// A duct probe record (designed kernel, RK4: its slow out-of-band train is still arriving when
+// the record ends) and the same record delayed by n whole samples, tau = n dt, its window
+// delayed with it: P2 = e^{i omega tau} P1 term by term, so phi = omega (tau - delay) to
+// round-off, however much of the train the window cuts.
+TEST(CrossSpectrumPhase, DelayedDuctProbeRecordReturnsOmegaTau) {
+  acoustics::DuctConfig c;
+  c.kernel = std::string(SPHDRP_SOURCE_DIR) + "/tests/plan/data/designed_phase3e-4_R3.1.json";
+  c.q = 1.55;
+  c.dx = 0.0473003067127057;
+  c.dt = 7.836207976808193e-05;
+  c.integrator = Integrator::rk4;
+  c.height = 0.1;
+  c.length = 3.0;
+  c.bandwidth = pi * 1000.0;
+  c.threads = 1;
+  c.quiet = true;
+  c.probes = {{2.0, 0.05}};
+  c.t_end = 0.03;
+  acoustics::DuctSolver solver(c);
+  const acoustics::RunResult run = acoustics::run(solver);
+  const std::vector<double>& p = run.probes.at(0).p;
+  const std::size_t n = 37;
+  const double tau = static_cast<double>(n) * c.dt, delay = 0.001;
+  std::vector<double> delayed(p.size(), 0.0);
+  for (std::size_t i = n; i < p.size(); ++i) delayed[i] = p[i - n];
+  const SpectralWindow w1{0.012, 0.006}, w2{0.012 + tau, 0.006};
+  ASSERT_LT(w2.taper_start + w2.taper_length, run.t.back());
+  const std::vector<double> omega = band(1000.0);
+  const std::vector<double> phi = cross_spectrum_phase(run.t, p, delayed, omega, delay, w1, w2);
+  for (std::size_t m = 0; m < omega.size(); ++m)
+    EXPECT_NEAR(phi[m], omega[m] * (tau - delay), 1e-10) << "f = " << omega[m] / (2 * pi) << " Hz";
 }
 
 TEST(CrossSpectrumPhase, RejectsMismatchedRecordsAndUnorderedFrequencies) {
