@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common.hpp"
 #include "sphdrp/api/plan.hpp"
@@ -18,13 +19,17 @@ namespace {
 struct PlanCliOptions {
   sphdrp::api::PlanRequest req;
   double fmax = 0.0, distance = 0.0, max_phase_error = 0.1, length = 0.0, time_span = 0.0;
-  double cost_t_particle = 0.0, cost_t_pair = 0.0;
+  double cost_t_particle = 0.0, cost_t_pair = 0.0, kdx_min = 0.01, max_cfl_fraction = 1.0;
+  int samples = 160;
+  bool no_refine = false;
+  std::vector<double> cfl_fractions;
   int dim = 2;
   std::string lattice;
   sphdrp::cli::OutputOptions out;
   CLI::Option *fmax_opt = nullptr, *distance_opt = nullptr, *max_phase_error_opt = nullptr;
   CLI::Option *dim_opt = nullptr, *lattice_opt = nullptr, *length_opt = nullptr, *time_span_opt = nullptr;
-  CLI::Option *cost_t_particle_opt = nullptr, *cost_t_pair_opt = nullptr;
+  CLI::Option *cost_t_particle_opt = nullptr, *cost_t_pair_opt = nullptr, *kdx_min_opt = nullptr;
+  CLI::Option *samples_opt = nullptr, *cfl_fractions_opt = nullptr, *max_cfl_fraction_opt = nullptr;
 
   [[nodiscard]] sphdrp::api::PlanRequest request() const {
     sphdrp::api::PlanRequest r = req;
@@ -37,6 +42,11 @@ struct PlanCliOptions {
     if (time_span_opt->count() > 0) r.time_span = time_span;
     if (cost_t_particle_opt->count() > 0) r.cost_t_particle = cost_t_particle;
     if (cost_t_pair_opt->count() > 0) r.cost_t_pair = cost_t_pair;
+    if (kdx_min_opt->count() > 0) r.kdx_min = kdx_min;
+    if (samples_opt->count() > 0) r.samples = samples;
+    if (cfl_fractions_opt->count() > 0) r.cfl_fractions = cfl_fractions;
+    if (max_cfl_fraction_opt->count() > 0) r.max_cfl_fraction = max_cfl_fraction;
+    if (no_refine) r.refine = false;
     return r;
   }
 };
@@ -74,22 +84,29 @@ void register_plan(CLI::App& app) {
   sub->add_option("--correction", r.correction, "which variants of every kernel to enumerate: none, first-moment or both")
       ->capture_default_str();
   sub->add_option("--integrators", r.integrators, "leapfrog, rk4 (comma-separated)")->delimiter(',')->capture_default_str();
-  sub->add_option("--cfl-fractions", r.cfl_fractions, "CFL numbers as fractions of the exact limit, in (0, 1]")
-      ->delimiter(',')
-      ->check(number("in (0, 1]"))
-      ->capture_default_str();
+  o->cfl_fractions_opt = sub->add_option("--cfl-fractions", o->cfl_fractions,
+                                         "CFL numbers as fractions of the exact limit, in (0, 1] (default: the "
+                                         "planner's grid, planner.hpp)")
+                             ->delimiter(',')
+                             ->check(number("in (0, 1]"));
+  o->max_cfl_fraction_opt =
+      sub->add_option("--max-cfl-fraction", o->max_cfl_fraction,
+                      "largest C/C_max the refinement may use, in (0, 1] (default: the planner's)")
+          ->check(number("in (0, 1]"));
+  sub->add_flag("--no-refine", o->no_refine, "enumerate the grid only (no pattern search around its best settings)");
   o->length_opt = sub->add_option("--length", o->length, "domain length along the propagation (m); default --distance")
                       ->check(number("> 0"));
   sub->add_option("--width", r.width, "domain width (m; 2D, 3D)")->check(number("> 0"))->capture_default_str();
   sub->add_option("--depth", r.depth, "domain depth (m; 3D)")->check(number("> 0"))->capture_default_str();
   o->time_span_opt = sub->add_option("--time-span", o->time_span, "simulated time (s); default distance / c0")
                          ->check(number("> 0"));
-  sub->add_option("--kdx-min", r.kdx_min, "smallest k_max dx enumerated, in (0, pi)")
-      ->check(number("in (0, pi)"))
-      ->capture_default_str();
-  sub->add_option("--samples", r.samples, "geometric k dx samples of the error model between kdx_min/10 and pi")
-      ->check(integer("an integer in 2..100000"))
-      ->capture_default_str();
+  o->kdx_min_opt = sub->add_option("--kdx-min", o->kdx_min, "smallest k_max dx enumerated, in (0, pi)")
+                       ->check(number("in (0, pi)"))
+                       ->capture_default_str();
+  o->samples_opt =
+      sub->add_option("--samples", o->samples, "geometric k dx samples of the error model between kdx_min/10 and pi")
+          ->check(integer("an integer in 2..100000"))
+          ->capture_default_str();
   sub->add_flag("--calibrate", r.calibrate,
                 "time the duct solver now (two short runs, one thread) instead of the built-in cost constants");
   o->cost_t_particle_opt =

@@ -189,9 +189,10 @@ def stability(*, kernel: str | None = None, stencil: str | None = None, q: float
 def plan(*, fmax: float, distance: float, max_phase_error: float, c0: float = 340.0,
          dim: int | None = None, lattice: str | None = None, kernels=None, kernel_dir: str = "",
          q=None, correction: str = "both", integrators=("leapfrog", "rk4"),
-         cfl_fractions=(0.1, 0.2, 0.3, 0.5, 0.7, 0.9), length: float | None = None,
-         width: float = 0.3, depth: float = 0.3, time_span: float | None = None,
-         direction=(1.0, 0.0, 0.0), kdx_min: float = 0.01, samples: int = 160,
+         cfl_fractions=None, max_cfl_fraction: float | None = None, refine: bool | None = None,
+         length: float | None = None, width: float = 0.3, depth: float = 0.3,
+         time_span: float | None = None, direction=(1.0, 0.0, 0.0), kdx_min: float | None = None,
+         samples: int | None = None,
          calibrate: bool = False, cost_t_particle: float | None = None,
          cost_t_pair: float | None = None, validate: int = 0, validate_max_wall: float = 120.0,
          threads: int = 0) -> dict:
@@ -207,14 +208,17 @@ def plan(*, fmax: float, distance: float, max_phase_error: float, c0: float = 34
     ``validate=N`` the front is run on the duct solver (slow): the table becomes
     ``validation`` and the front moves to the list ``front``. ``direction`` (a unit vector),
     ``samples`` (error-model samples) and ``cost_t_particle``/``cost_t_pair`` (the cost model's
-    constants, s) expose the planner's remaining settings.
+    constants, s) expose the planner's remaining settings; ``max_cfl_fraction`` and
+    ``refine`` its refinement (where the planner has one). None takes the planner's default
+    (``cfl_fractions``, ``kdx_min``, ``samples``, ``max_cfl_fraction``, ``refine``).
     Raises ValueError with the command line's message on bad input, and when no setting meets
     the bound (the message gives the smallest reachable error)."""
     return _flatten(_need_core().plan(
         fmax=fmax, c0=c0, distance=distance, max_phase_error=max_phase_error, dim=dim,
         lattice=lattice, kernels=_names(kernels), kernel_dir=kernel_dir, q=_list(q) or [],
         correction=correction, integrators=_names(integrators),
-        cfl_fractions=_list(cfl_fractions) or [], length=length, width=width, depth=depth,
+        cfl_fractions=_list(cfl_fractions), max_cfl_fraction=max_cfl_fraction, refine=refine,
+        length=length, width=width, depth=depth,
         time_span=time_span, direction=[float(v) for v in direction], kdx_min=kdx_min,
         samples=samples, calibrate=calibrate, cost_t_particle=cost_t_particle,
         cost_t_pair=cost_t_pair, validate=validate, validate_max_wall=validate_max_wall,

@@ -535,9 +535,10 @@ PYBIND11_MODULE(_core, m) {
       [](std::optional<double> fmax, double c0, std::optional<double> distance, std::optional<double> max_phase_error,
          std::optional<int> dim, const std::optional<std::string>& lattice, const std::vector<std::string>& kernels,
          const std::string& kernel_dir, const std::vector<double>& q, const std::string& correction,
-         const std::vector<std::string>& integrators, const std::vector<double>& cfl_fractions,
-         std::optional<double> length, double width, double depth, std::optional<double> time_span,
-         const std::array<double, 3>& direction, double kdx_min, int samples, bool calibrate,
+         const std::vector<std::string>& integrators, const std::optional<std::vector<double>>& cfl_fractions,
+         std::optional<double> max_cfl_fraction, std::optional<bool> refine, std::optional<double> length,
+         double width, double depth, std::optional<double> time_span, const std::array<double, 3>& direction,
+         std::optional<double> kdx_min, std::optional<int> samples, bool calibrate,
          std::optional<double> cost_t_particle, std::optional<double> cost_t_pair, int validate,
          double validate_max_wall, int threads) {
         sphdrp::api::PlanRequest req;
@@ -558,6 +559,8 @@ PYBIND11_MODULE(_core, m) {
         req.correction = correction;
         req.integrators = integrators;
         req.cfl_fractions = cfl_fractions;
+        req.max_cfl_fraction = max_cfl_fraction;
+        req.refine = refine;
         req.kdx_min = kdx_min;
         req.samples = samples;
         req.calibrate = calibrate;
@@ -574,10 +577,11 @@ PYBIND11_MODULE(_core, m) {
       py::arg("kernels") = std::vector<std::string>{}, py::arg("kernel_dir") = "",
       py::arg("q") = std::vector<double>{}, py::arg("correction") = "both",
       py::arg("integrators") = std::vector<std::string>{"leapfrog", "rk4"},
-      py::arg("cfl_fractions") = std::vector<double>{0.1, 0.2, 0.3, 0.5, 0.7, 0.9}, py::arg("length") = py::none(),
+      py::arg("cfl_fractions") = py::none(), py::arg("max_cfl_fraction") = py::none(),
+      py::arg("refine") = py::none(), py::arg("length") = py::none(),
       py::arg("width") = 0.3, py::arg("depth") = 0.3, py::arg("time_span") = py::none(),
-      py::arg("direction") = std::array<double, 3>{1.0, 0.0, 0.0}, py::arg("kdx_min") = 0.01,
-      py::arg("samples") = 160, py::arg("calibrate") = false, py::arg("cost_t_particle") = py::none(),
+      py::arg("direction") = std::array<double, 3>{1.0, 0.0, 0.0}, py::arg("kdx_min") = py::none(),
+      py::arg("samples") = py::none(), py::arg("calibrate") = false, py::arg("cost_t_particle") = py::none(),
       py::arg("cost_t_pair") = py::none(), py::arg("validate") = 0, py::arg("validate_max_wall") = 120.0,
       py::arg("threads") = 0,
       "`sphdrp plan`: the cheapest setting meeting max_phase_error, the Pareto front (table `front`, or with "

@@ -169,7 +169,10 @@ void validate(const PlanRequest& req) {
   check_positive("--width", req.width);
   check_positive("--depth", req.depth);
   if (req.time_span) check_positive("--time-span", *req.time_span);
-  check_integer("--samples", req.samples, 2, 100000);
+  if (req.max_cfl_fraction &&
+      (!std::isfinite(*req.max_cfl_fraction) || !(*req.max_cfl_fraction > 0.0) || !(*req.max_cfl_fraction <= 1.0)))
+    throw std::invalid_argument(fmt::format("--max-cfl-fraction: {} must be finite and in (0, 1]", *req.max_cfl_fraction));
+  if (req.samples) check_integer("--samples", *req.samples, 2, 100000);
   if (req.cost_t_particle && (!std::isfinite(*req.cost_t_particle) || *req.cost_t_particle < 0.0))
     throw std::invalid_argument(fmt::format("--cost-t-particle: {} must be finite and >= 0", *req.cost_t_particle));
   if (req.cost_t_pair && (!std::isfinite(*req.cost_t_pair) || *req.cost_t_pair < 0.0))
@@ -202,9 +205,11 @@ Document plan(const PlanRequest& req, const std::string& command_line) {
   po.kernels = kernel_choices(req);
   po.integrators.clear();
   for (const std::string& i : req.integrators) po.integrators.push_back(parse_integrator(i));
-  po.cfl_fractions = req.cfl_fractions;
-  po.kdx_min = req.kdx_min;
-  po.samples = req.samples;
+  if (req.cfl_fractions) po.cfl_fractions = *req.cfl_fractions;
+  if (req.kdx_min) po.kdx_min = *req.kdx_min;
+  if (req.samples) po.samples = *req.samples;
+  if (req.max_cfl_fraction) po.max_cfl_fraction = *req.max_cfl_fraction;
+  if (req.refine) po.refine = *req.refine;
   po.threads = static_cast<unsigned>(req.threads);
   if (req.calibrate) po.cost = plan::calibrate_cost_model();
   if (req.cost_t_particle) po.cost.t_particle = *req.cost_t_particle;
@@ -232,9 +237,10 @@ Document plan(const PlanRequest& req, const std::string& command_line) {
                     {"lattice", lattice.name()},
                     {"domain_measure", p.domain_measure()},
                     {"time_span", p.effective_time_span()},
-                    {"combinations", r.combinations},
-                    {"cost_t_particle", po.cost.t_particle},
-                    {"cost_t_pair", po.cost.t_pair}};
+                    {"combinations", r.combinations}};
+  doc.fields["refinement_trials"] = r.refinement_trials;
+  doc.fields["cost_t_particle"] = po.cost.t_particle;
+  doc.fields["cost_t_pair"] = po.cost.t_pair;
   doc.fields["recommendation"] = setting_json(*r.recommendation);
   doc.fields["best_builtin"] = r.best_builtin ? setting_json(*r.best_builtin) : Json(nullptr);
   doc.fields["builtin_reason"] = r.best_builtin ? Json(nullptr) : Json(r.builtin_reason);

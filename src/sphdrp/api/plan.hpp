@@ -9,7 +9,8 @@
 //
 // The request holds every field of plan::Problem and plan::PlanOptions as plain values (names,
 // numbers), so that this header needs no sphdrp::plan type: sphdrp::api links sphdrp::plan
-// PRIVATE. Defaults are the planner's own.
+// PRIVATE. An unset optional takes the planner's own default (plan::PlanOptions{}), so a
+// default changed in planner.hpp reaches the CLI and Python unchanged.
 //
 // JSON keys: recommendation, best_builtin (null with builtin_reason), speedup_vs_builtin, front
 // (the table; with validate > 0 the JSON member `front`, and the table becomes `validation`),
@@ -46,9 +47,11 @@ struct PlanRequest {
   std::vector<double> q;            ///< q values of the built-in kernels (each > 0); default 0.6, 0.65, ..., 2.5
   std::string correction = "both";  ///< none | first-moment | both: which variants of every kernel
   std::vector<std::string> integrators{"leapfrog", "rk4"};
-  std::vector<double> cfl_fractions{0.1, 0.2, 0.3, 0.5, 0.7, 0.9}; ///< of the exact limit, in (0, 1]
-  double kdx_min = 0.01;            ///< smallest k_max dx enumerated, in (0, pi)
-  int samples = 160;                ///< geometric k dx samples of the error model
+  std::optional<std::vector<double>> cfl_fractions; ///< of the exact limit, in (0, 1]; default the planner's grid
+  std::optional<double> max_cfl_fraction; ///< upper bound of C/C_max in the refinement, in (0, 1]
+  std::optional<bool> refine;             ///< pattern search around each choice's cheapest grid setting
+  std::optional<double> kdx_min;    ///< smallest k_max dx enumerated, in (0, pi); default 0.01
+  std::optional<int> samples;       ///< geometric k dx samples of the error model, 2..100000; default 160
   bool calibrate = false;           ///< time the duct solver now instead of the built-in cost constants
   std::optional<double> cost_t_particle; ///< CostModel::t_particle (s), instead of the default or calibration
   std::optional<double> cost_t_pair;     ///< CostModel::t_pair (s)
