@@ -146,10 +146,16 @@ void run_duct(DuctOptions& o) {
     std::fflush(stderr);
     std::exit(3); // documented in apps/sphdrp/README.md and `sphdrp duct --help`
   }
-  for (std::size_t i = 0; i < analysis.metrics.size(); ++i)
+  for (std::size_t i = 0; i < analysis.metrics.size() && !solver.scene().closed(); ++i)
     say(fmt::format("duct: probe {} at ({:.4g}, {:.4g}) m: rel_l2_error {:.4g}, prediction_rel_diff {:.4g}", i,
                     result.probes[i].x, result.probes[i].y, analysis.metrics[i].rel_l2_error,
                     analysis.metrics[i].prediction_rel_diff));
+  if (solver.scene().closed() && c.integrator == sphdrp::Integrator::leapfrog)
+    say(fmt::format("duct: closed box: leapfrog invariant {:.6g} -> {:.6g} (relative drift {:.3g}), mean p {:.6g} -> "
+                    "{:.6g} Pa",
+                    result.invariant_begin, result.invariant_end,
+                    (result.invariant_end - result.invariant_begin) / result.invariant_begin,
+                    result.mean_pressure_begin, result.mean_pressure_end));
   say(fmt::format("duct: {:.4g} particle-steps/s, wall {:.3g} s; results in {}",
                   static_cast<double>(solver.scene().size()) * static_cast<double>(result.steps) / result.wall_s,
                   result.wall_s, c.out));

@@ -12,10 +12,12 @@ if(TARGET sphdrp AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/duct_cli_test.cpp)
   target_compile_definitions(sphdrp_duct_cli_test PRIVATE SPHDRP_CLI="$<TARGET_FILE:sphdrp>")
   add_dependencies(sphdrp_duct_cli_test sphdrp)
 endif()
-# The designed-kernel test reads the kernel file's design q with nlohmann_json.
-if(TARGET sphdrp_designed_kernel_test)
-  target_link_libraries(sphdrp_designed_kernel_test PRIVATE nlohmann_json::nlohmann_json)
-endif()
+# The designed-kernel test reads the kernel file's design q, the closed-box test the summary JSON.
+foreach(t sphdrp_designed_kernel_test sphdrp_closed_box_test)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE nlohmann_json::nlohmann_json)
+  endif()
+endforeach()
 # Blow-up detection (issue 6); with the CLI built it also checks `sphdrp duct`'s exit status 3.
 if(TARGET sphdrp_blowup_test)
   target_link_libraries(sphdrp_blowup_test PRIVATE nlohmann_json::nlohmann_json)

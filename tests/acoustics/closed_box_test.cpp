@@ -25,7 +25,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "sphdrp/acoustics/duct_report.hpp"
 #include "sphdrp/acoustics/duct_solver.hpp"
 
 using namespace sphdrp::acoustics;
@@ -214,4 +216,26 @@ TEST(ClosedBox, TomlKeyClosesTheBox) {
   EXPECT_GT(s.mean_pressure(), 0.0); // the default bump
   apply_toml_text(c, "closed = false\n");
   EXPECT_EQ(c.x_boundary, XBoundary::duct);
+}
+
+TEST(ClosedBox, RunRecordsTheInvariantAndTheSummaryHasNoPulseErrors) {
+  DuctConfig c = box20(XBoundary::walls, YBoundary::walls);
+  c.t_end = 2000.5 * c.dt;
+  DuctSolver s(c);
+  const RunResult r = run(s);
+  ASSERT_TRUE(r.complete);
+  EXPECT_EQ(r.invariant_begin, DuctSolver(c).leapfrog_invariant());
+  EXPECT_NEAR(r.invariant_end, r.invariant_begin, 1e-13 * r.invariant_begin);
+  EXPECT_NEAR(r.mean_pressure_end, r.mean_pressure_begin, 1e-13 * c.amplitude);
+  const DuctAnalysis a = analyse(s, r);
+  const auto j = nlohmann::json::parse(summary_json(s, r, a, {"probe_0.csv"}));
+  ASSERT_TRUE(j.contains("closed_box"));
+  EXPECT_LT(std::abs(j["closed_box"]["invariant_rel_drift"].get<double>()), 1e-13);
+  EXPECT_TRUE(j["probes"][0]["rel_l2_error"].is_null()); // no exact solution in a box
+  EXPECT_TRUE(j["inputs"]["closed"].get<bool>());
+  EXPECT_TRUE(std::isnan(a.p_exact[0][0]));
+  // RK4 has no such invariant: not recorded.
+  c.integrator = sphdrp::Integrator::rk4;
+  DuctSolver s4(c);
+  EXPECT_TRUE(std::isnan(run(s4).invariant_begin));
 }

@@ -37,11 +37,13 @@ DuctAnalysis analyse(const DuctSolver& solver, const RunResult& run) {
   double refl = 0.0;
   bool covered = true;
   for (const ProbeSeries& ps : run.probes) {
-    std::vector<double> pe(n);
-    for (std::size_t k = 0; k < n; ++k) pe[k] = pulse.pressure(run.t[k], ps.x);
+    // A closed box has no incident pulse: no exact or predicted signal (NaN, null in the JSON).
+    std::vector<double> pe(n, std::nan(""));
+    if (!s.closed())
+      for (std::size_t k = 0; k < n; ++k) pe[k] = pulse.pressure(run.t[k], ps.x);
     ProbeMetrics m;
     m.distance = ps.x - s.inflow_edge();
-    std::vector<double> pp = s.periodic_x() ? pe : predict_signal(pe, c.dt, m.distance, c.c0, disp);
+    std::vector<double> pp = s.periodic_x() || s.closed() ? pe : predict_signal(pe, c.dt, m.distance, c.c0, disp);
     const double tc = pulse.arrival(ps.x);
     m.window_begin = tc - pulse.t0;
     m.window_end = tc + pulse.t0;
@@ -58,7 +60,7 @@ DuctAnalysis analyse(const DuctSolver& solver, const RunResult& run) {
       pmax = std::max(pmax, ps.p[k]);
       emax = std::max(emax, pe[k]);
     }
-    if (ref2 > 0.0) {
+    if (ref2 > 0.0 && !s.closed()) {
       m.rel_l2_error = std::sqrt(e2 / ref2);
       m.prediction_rel_diff = std::sqrt(d2 / ref2);
       m.predicted_rel_l2_error = std::sqrt(pr2 / ref2);
@@ -80,7 +82,7 @@ DuctAnalysis analyse(const DuctSolver& solver, const RunResult& run) {
   }
   a.pml_reflection = refl;
   a.pml_return_recorded = covered && !s.periodic_x() && s.pml_columns() > 0;
-  if (run.complete && run.probes.size() >= 2 && !s.periodic_x()) { // no phase speed from a blown-up record
+  if (run.complete && run.probes.size() >= 2 && !s.periodic_x() && !s.closed()) { // no phase speed from a blown-up record
     const auto& p1 = run.probes[0];
     const auto& p2 = run.probes[1];
     if (p2.x > p1.x) {
@@ -160,6 +162,10 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
       {"prediction", "FFT of p_exact at the probe times exp(-i (k_num - omega/c0) d - alpha d), k_num from "
                      "ModifiedWavenumber along x and the integrator's discrete phase, d = x - x_e, x_e the inflow zone's last column"},
       {"window", "t_c - t0 <= t <= t_c + t0, t_c = t0 + x/c0"}};
+  if (s.closed())
+    j["conventions"]["closed_box"] = "mirror walls on all four sides (TOML closed = true), no inflow zone, no PML; "
+                                     "initial Gaussian bump A exp(-r^2/w^2), w = min(c0/B, min(length, height)/8), at "
+                                     "rest; no exact solution: the per-probe errors are null";
   j["scene"] = {{"nx", s.nx()},
                 {"ny", s.ny()},
                 {"zone_columns", s.zone_columns()},
@@ -211,6 +217,15 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
     j["pml_reference_length_m"] = a.reference->reference_length;
   }
   if (!a.dispersion.empty()) j["dispersion_probe_distance"] = a.dispersion_distance;
+  if (s.closed()) {
+    auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    const double drift = (run.invariant_end - run.invariant_begin) / run.invariant_begin;
+    j["closed_box"] = {{"leapfrog_invariant_begin", num(run.invariant_begin)},
+                       {"leapfrog_invariant_end", num(run.invariant_end)},
+                       {"invariant_rel_drift", num(drift)},
+                       {"mean_pressure_begin_pa", num(run.mean_pressure_begin)},
+                       {"mean_pressure_end_pa", num(run.mean_pressure_end)}};
+  }
   j["files"] = files;
   return j.dump(2) + "\n";
 }

@@ -510,6 +510,11 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
     r.probes.push_back(std::move(ps));
   }
   const bool leapfrog = c.integrator == Integrator::leapfrog;
+  const bool track_invariant = leapfrog && s.closed();
+  if (track_invariant) {
+    r.invariant_begin = solver.leapfrog_invariant();
+    r.mean_pressure_begin = solver.mean_pressure();
+  }
   const auto start = clock::now();
   const long report_every = std::max(1L, steps / 20);
   for (long n = 0; n < steps; ++n) {
@@ -536,6 +541,10 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
       cb.progress(n + 1, steps, std::chrono::duration<double>(clock::now() - start).count());
   }
   r.wall_s = std::chrono::duration<double>(clock::now() - start).count();
+  if (track_invariant) {
+    r.invariant_end = solver.leapfrog_invariant();
+    r.mean_pressure_end = solver.mean_pressure();
+  }
   if (cb.snapshot && c.vtk_every > 0) cb.snapshot(solver);
   if (leapfrog) {
     // u recorded at n is u^{n-1/2}; append u^{N-1/2} and average neighbours to get u(t_n).

@@ -34,6 +34,7 @@
 // late. The record so far is kept and the result marked incomplete (RunResult::complete).
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -179,6 +180,12 @@ struct RunResult {
   /// computed limit ...".
   std::string stopped_reason;
   double wall_s = 0.0;        ///< time stepping only (assembly excluded)
+  /// Closed box with the leapfrog only (else NaN): DuctSolver::leapfrog_invariant() and
+  /// mean_pressure() before the first and after the last step.
+  double invariant_begin = std::numeric_limits<double>::quiet_NaN();
+  double invariant_end = std::numeric_limits<double>::quiet_NaN();
+  double mean_pressure_begin = std::numeric_limits<double>::quiet_NaN();
+  double mean_pressure_end = std::numeric_limits<double>::quiet_NaN();
   double setup_s = 0.0;       ///< scene and operator assembly
 };
 
