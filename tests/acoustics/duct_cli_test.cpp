@@ -101,6 +101,20 @@ TEST(DuctCli, SinglePrecisionRecordedAndCloseToDouble) {
   EXPECT_NEAR(es, ed, 1e-4 * ed + 1e-6);   // ... to float round-off (precision_test.cpp derives the bound)
 }
 
+TEST(DuctCli, ClosedBoxFromTheConfigFile) {
+  TempDir tmp;
+  const fs::path cfg = tmp.path / "box.toml";
+  std::ofstream(cfg) << "closed = true\nlength = 0.6\nheight = 0.6\nt-end = 0.044\nquiet = true\n";
+  const fs::path out = tmp.path / "box";
+  const CliRun r = duct(fmt::format("--config {} --out {}", cfg.string(), out.string()), tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(s["steps"].get<long>(), 1000);
+  EXPECT_EQ(s["scene"]["zone_columns"].get<int>(), 0);
+  EXPECT_LT(std::abs(s["closed_box"]["invariant_rel_drift"].get<double>()), 1e-12);
+  EXPECT_TRUE(s["probes"][0]["rel_l2_error"].is_null());
+}
+
 TEST(DuctCli, BadInputIsOneLineExitTwoAndNoOutput) {
   TempDir tmp;
   const fs::path out = tmp.path / "never";
