@@ -21,7 +21,7 @@ struct PlanCliOptions {
   double fmax = 0.0, distance = 0.0, max_phase_error = 0.1, length = 0.0, time_span = 0.0;
   double cost_t_particle = 0.0, cost_t_pair = 0.0, kdx_min = 0.01, max_cfl_fraction = 1.0;
   int samples = 160;
-  bool no_refine = false;
+  bool no_refine = false, no_walls = false;
   std::vector<double> cfl_fractions;
   int dim = 2;
   std::string lattice;
@@ -47,6 +47,7 @@ struct PlanCliOptions {
     if (cfl_fractions_opt->count() > 0) r.cfl_fractions = cfl_fractions;
     if (max_cfl_fraction_opt->count() > 0) r.max_cfl_fraction = max_cfl_fraction;
     if (no_refine) r.refine = false;
+    if (no_walls) r.walls = false;
     return r;
   }
 };
@@ -98,6 +99,9 @@ void register_plan(CLI::App& app) {
                       ->check(number("> 0"));
   sub->add_option("--width", r.width, "domain width (m; 2D, 3D)")->check(number("> 0"))->capture_default_str();
   sub->add_option("--depth", r.depth, "domain depth (m; 3D)")->check(number("> 0"))->capture_default_str();
+  sub->add_flag("--no-walls", o->no_walls,
+                "2D square lattice: no mirror walls across (the cost model then counts every lattice neighbour; "
+                "default: the duct's walls at y = 0 and --width)");
   o->time_span_opt = sub->add_option("--time-span", o->time_span, "simulated time (s); default distance / c0")
                          ->check(number("> 0"));
   o->kdx_min_opt = sub->add_option("--kdx-min", o->kdx_min, "smallest k_max dx enumerated, in (0, pi)")

@@ -191,7 +191,8 @@ def plan(*, fmax: float, distance: float, max_phase_error: float, c0: float = 34
          q=None, correction: str = "both", integrators=("leapfrog", "rk4"),
          cfl_fractions=None, max_cfl_fraction: float | None = None, refine: bool | None = None,
          length: float | None = None, width: float = 0.3, depth: float = 0.3,
-         time_span: float | None = None, direction=(1.0, 0.0, 0.0), kdx_min: float | None = None,
+         time_span: float | None = None, direction=(1.0, 0.0, 0.0), walls: bool | None = None,
+         kdx_min: float | None = None,
          samples: int | None = None,
          calibrate: bool = False, cost_t_particle: float | None = None,
          cost_t_pair: float | None = None, validate: int = 0, validate_max_wall: float = 120.0,
@@ -208,7 +209,8 @@ def plan(*, fmax: float, distance: float, max_phase_error: float, c0: float = 34
     ``validate=N`` the front is run on the duct solver (slow): the table becomes
     ``validation`` and the front moves to the list ``front``. ``direction`` (a unit vector),
     ``samples`` (error-model samples) and ``cost_t_particle``/``cost_t_pair`` (the cost model's
-    constants, s) expose the planner's remaining settings; ``max_cfl_fraction`` and
+    constants, s) and ``walls`` (the duct's mirror walls across, 2D square lattice) expose the
+    planner's remaining settings; ``max_cfl_fraction`` and
     ``refine`` its refinement (where the planner has one). None takes the planner's default
     (``cfl_fractions``, ``kdx_min``, ``samples``, ``max_cfl_fraction``, ``refine``).
     Raises ValueError with the command line's message on bad input, and when no setting meets
@@ -219,7 +221,7 @@ def plan(*, fmax: float, distance: float, max_phase_error: float, c0: float = 34
         correction=correction, integrators=_names(integrators),
         cfl_fractions=_list(cfl_fractions), max_cfl_fraction=max_cfl_fraction, refine=refine,
         length=length, width=width, depth=depth,
-        time_span=time_span, direction=[float(v) for v in direction], kdx_min=kdx_min,
+        time_span=time_span, direction=[float(v) for v in direction], walls=walls, kdx_min=kdx_min,
         samples=samples, calibrate=calibrate, cost_t_particle=cost_t_particle,
         cost_t_pair=cost_t_pair, validate=validate, validate_max_wall=validate_max_wall,
         threads=threads))

@@ -538,6 +538,7 @@ PYBIND11_MODULE(_core, m) {
          const std::vector<std::string>& integrators, const std::optional<std::vector<double>>& cfl_fractions,
          std::optional<double> max_cfl_fraction, std::optional<bool> refine, std::optional<double> length,
          double width, double depth, std::optional<double> time_span, const std::array<double, 3>& direction,
+         std::optional<bool> walls,
          std::optional<double> kdx_min, std::optional<int> samples, bool calibrate,
          std::optional<double> cost_t_particle, std::optional<double> cost_t_pair, int validate,
          double validate_max_wall, int threads) {
@@ -553,6 +554,7 @@ PYBIND11_MODULE(_core, m) {
         req.depth = depth;
         req.time_span = time_span;
         req.direction = direction;
+        req.walls = walls;
         req.kernels = kernels;
         req.kernel_dir = kernel_dir;
         req.q = q;
@@ -580,7 +582,8 @@ PYBIND11_MODULE(_core, m) {
       py::arg("cfl_fractions") = py::none(), py::arg("max_cfl_fraction") = py::none(),
       py::arg("refine") = py::none(), py::arg("length") = py::none(),
       py::arg("width") = 0.3, py::arg("depth") = 0.3, py::arg("time_span") = py::none(),
-      py::arg("direction") = std::array<double, 3>{1.0, 0.0, 0.0}, py::arg("kdx_min") = py::none(),
+      py::arg("direction") = std::array<double, 3>{1.0, 0.0, 0.0}, py::arg("walls") = py::none(),
+      py::arg("kdx_min") = py::none(),
       py::arg("samples") = py::none(), py::arg("calibrate") = false, py::arg("cost_t_particle") = py::none(),
       py::arg("cost_t_pair") = py::none(), py::arg("validate") = 0, py::arg("validate_max_wall") = 120.0,
       py::arg("threads") = 0,

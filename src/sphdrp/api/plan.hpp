@@ -10,7 +10,9 @@
 // The request holds every field of plan::Problem and plan::PlanOptions as plain values (names,
 // numbers), so that this header needs no sphdrp::plan type: sphdrp::api links sphdrp::plan
 // PRIVATE. An unset optional takes the planner's own default (plan::PlanOptions{}), so a
-// default changed in planner.hpp reaches the CLI and Python unchanged.
+// default changed in planner.hpp reaches the CLI and Python unchanged. `walls` maps onto
+// Problem::walls where this build's planner.hpp declares it (being added while this was
+// written); without it, walls = false throws (the planner then has no walls to remove).
 //
 // JSON keys: recommendation, best_builtin (null with builtin_reason), speedup_vs_builtin, front
 // (the table; with validate > 0 the JSON member `front`, and the table becomes `validation`),
@@ -40,6 +42,7 @@ struct PlanRequest {
   double depth = 0.3;                    ///< domain depth (m; 3D), > 0
   std::optional<double> time_span;       ///< simulated time (s); default distance / c0
   Vec3 direction{1.0, 0.0, 0.0};         ///< propagation direction (Problem::direction)
+  std::optional<bool> walls;             ///< 2D square: the duct's mirror walls at y = 0, width (default: the planner's)
 
   // ---- plan::PlanOptions ----------------------------------------------------------------
   std::vector<std::string> kernels; ///< built-in names and kernel files *.json; default cubic, quintic, wendland_c2
