@@ -20,8 +20,8 @@
 // (max_pml_sigma_dt; "--pml-alpha: ...") unless allow_unstable is set.
 //
 // Precision (issue 6): DuctConfig::precision selects the scalar type of the fields, the weights
-// and the updates (detail::FieldStepper<float|double> in duct_solver.cpp); the public interface
-// is double throughout.
+// and the updates (a TypedStepper<float> or <double> behind detail::FieldStepper, defined in
+// duct_solver.cpp); the public interface is double throughout.
 //
 // Stability: before running, the largest stable CFL number stability_limit_cfl(integrator,
 // max_symbol_norm(op, square lattice)) is computed and a dt above it is refused, the limit in
