@@ -151,7 +151,8 @@ void member(const char* opt, const std::string& v, std::initializer_list<const c
   std::string list;
   for (const char* x : valid) {
     if (v == x) return;
-    list += (list.empty() ? "" : ",") + std::string(x);
+    if (!list.empty()) list += ',';
+    list += x; // (not "" + std::string: GCC 12's -Wrestrict false positive)
   }
   throw std::invalid_argument(fmt::format("{}: {} not in {{{}}}", opt, v, list));
 }
