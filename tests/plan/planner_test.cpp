@@ -53,20 +53,28 @@ TEST(Planner, ValidatesTheProblem) {
 }
 
 TEST(Planner, ErrorModelMatchesCd2ClosedForm) {
-  // cd2 on the line with a vanishing CFL: c/c0 - 1 = sin(x)/x - 1, |x (c/c0 - 1)| = x - sin x
-  // increases, so E(X) = D k_max (1 - sin X / X).
+  // The band is one of frequencies: omega <= omega_max is carried by the wavenumbers x with
+  // kbar_eff(x) <= X = k_max dx, and the phase error at omega is D (k(omega) - omega/c0).
+  // cd2 on the line with a vanishing CFL: kbar_eff = sin x, x - sin x increases, so the band's
+  // top is x_end = asin X and E(X) = (D k_max / X) (x_end - X); for X > 1 the lattice carries
+  // no wave of frequency omega_max (sin x <= 1): E is infinite.
   const Lattice line(LatticeKind::line);
   const ModifiedWavenumber mw(stencil_gradient(stencil("cd2"), line), {1, 0, 0}, SymbolForm::acoustic);
-  for (double X : {0.05, 0.3, 1.0, 2.5}) {
-    const double dk = 314.0;
-    EXPECT_NEAR(predicted_phase_error(mw, Integrator::rk4, 1e-6, X, dk), dk * (1 - std::sin(X) / X),
-                1e-9 * dk + 1e-6 * dk * (1 - std::sin(X) / X));
+  const double dk = 314.0;
+  for (double X : {0.05, 0.3, 0.9}) {
+    const double want = dk / X * (std::asin(X) - X);
+    EXPECT_NEAR(predicted_phase_error(mw, Integrator::rk4, 1e-6, X, dk), want, 1e-6 * want) << "X " << X;
   }
-  // Leapfrog at finite CFL: c/c0 = 2 asin(C sin x / 2) / (C x); the worst case over the band
-  // is at X here (monotone), so E(X) = D k_max |2 asin(C sin X / 2)/(C X) - 1|.
-  const double C = 0.8, X = 1.2;
-  EXPECT_NEAR(predicted_phase_error(mw, Integrator::leapfrog, C, X, 100.0),
-              100.0 * std::abs(2 * std::asin(C * std::sin(X) / 2) / (C * X) - 1), 1e-9);
+  EXPECT_TRUE(std::isinf(predicted_phase_error(mw, Integrator::rk4, 1e-6, 1.2, dk)));
+  // Leapfrog at finite CFL: kbar_eff = 2 asin(C sin x / 2) / C, so sin x_end = (2/C) sin(C X/2).
+  const double C = 0.8, X = 0.8;
+  const double x_end = std::asin(2 / C * std::sin(C * X / 2));
+  EXPECT_NEAR(predicted_phase_error(mw, Integrator::leapfrog, C, X, 100.0), 100.0 / X * (x_end - X), 1e-9);
+  // To first order in the speed error it is the fixed-k error D k_max |c_num/c0 - 1| divided
+  // by the group velocity c_g/c0 = cos x (C -> 0) at the band's top.
+  const double Xs = 0.2;
+  const double fixed_k = dk * (1 - std::sin(Xs) / Xs);
+  EXPECT_NEAR(predicted_phase_error(mw, Integrator::rk4, 1e-6, Xs, dk), fixed_k / std::cos(Xs), 2e-3 * fixed_k);
 }
 
 TEST(Planner, CorrectedKernelErrorIsSecondOrderInDx) {

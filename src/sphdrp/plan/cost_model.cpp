@@ -11,18 +11,67 @@
 
 namespace sphdrp::plan {
 
-double CostModel::seconds_per_particle_step(int neighbours, Integrator integrator) const {
+double CostModel::seconds_per_particle_step(double neighbours, Integrator integrator) const {
   return stages_per_step(integrator) * (t_particle + t_pair * neighbours);
 }
 
-double CostModel::wall_time(double particles, double steps, int neighbours, Integrator integrator) const {
+double CostModel::wall_time(double particles, double steps, double neighbours, Integrator integrator) const {
   return particles * steps * seconds_per_particle_step(neighbours, integrator);
 }
 
 namespace {
 
+// The row a lattice row iy lands on through the walls' mirror images (duct_scene.cpp).
+long mirrored_row(long iy, long rows) {
+  while (iy < 0 || iy >= rows) iy = iy < 0 ? -1 - iy : 2 * rows - 1 - iy;
+  return iy;
+}
+
+} // namespace
+
+SceneNeighbours::SceneNeighbours(const std::vector<Vec3>& offsets, bool walls) : walls_(walls) {
+  for (const Vec3& o : offsets) {
+    const long ox = std::lround(o[0]), oy = std::lround(o[1]);
+    if (walls && (std::abs(o[0] - static_cast<double>(ox)) > 1e-9 || std::abs(o[1] - static_cast<double>(oy)) > 1e-9 ||
+                  o[2] != 0.0))
+      throw std::invalid_argument("--lattice: the wall-folded neighbour count is for the 2D square lattice");
+    offsets_.push_back({ox, oy});
+    reach_ = std::max(reach_, std::abs(oy));
+  }
+  if (walls_) {
+    // Beyond 2 reach + 1 rows the two wall bands do not interact: their merges are fixed.
+    const long tall = 2 * reach_ + 2;
+    band_merges_ = static_cast<double>(offsets_.size()) * static_cast<double>(tall) - direct(tall) * static_cast<double>(tall);
+  }
+}
+
+double SceneNeighbours::direct(long rows) const {
+  double total = 0.0;
+  std::vector<std::array<long, 2>> seen;
+  for (long iy = 0; iy < rows; ++iy) {
+    seen.clear();
+    for (const auto& o : offsets_) {
+      const std::array<long, 2> m{o[0], mirrored_row(iy + o[1], rows)};
+      if (m[0] == 0 && m[1] == iy) continue; // an image of the particle itself: the diagonal
+      seen.push_back(m);
+    }
+    std::sort(seen.begin(), seen.end());
+    total += static_cast<double>(std::unique(seen.begin(), seen.end()) - seen.begin());
+  }
+  return total / static_cast<double>(rows);
+}
+
+double SceneNeighbours::at_rows(long rows) const {
+  if (rows < 1) throw std::invalid_argument(fmt::format("rows: {} must be >= 1", rows));
+  if (!walls_) return static_cast<double>(offsets_.size());
+  if (rows <= 2 * reach_ + 2) return direct(rows);
+  return static_cast<double>(offsets_.size()) - band_merges_ / static_cast<double>(rows);
+}
+
+namespace {
+
 // Seconds per particle-step of the duct solver, and its neighbour count.
-std::pair<double, int> time_duct(double q, int particles, int steps) {
+std::pair<double, double> time_duct(double q, int particles, int steps) {
   acoustics::DuctConfig c;
   c.kernel = "cubic";
   c.q = q;
@@ -40,9 +89,12 @@ std::pair<double, int> time_duct(double q, int particles, int steps) {
   for (int i = 0; i < steps; ++i) solver.step();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double n = static_cast<double>(solver.p().size());
-  int nb = 0;
-  for (const auto& w : solver.symbol_operator().weights)
-    if (w[0] != 0.0 || w[1] != 0.0) ++nb;
+  // The distinct neighbours of the assembled operator (images merged), as the planner counts them.
+  std::vector<Vec3> offs;
+  const auto& op = solver.symbol_operator();
+  for (std::size_t j = 0; j < op.offsets.size(); ++j)
+    if (op.weights[j][0] != 0.0 || op.weights[j][1] != 0.0) offs.push_back(op.offsets[j]);
+  const double nb = SceneNeighbours(offs, true).at_rows(std::max(1L, std::lround(c.height / c.dx)));
   return {wall / (n * steps), nb};
 }
 

@@ -15,9 +15,12 @@
 // measurement on the same machine under heavier load (`sphdrp duct --dx 0.01 --threads 1`)
 // gave 69 and 584 ns: expect +-40 % with the machine's load.
 
+#include <array>
 #include <string>
+#include <vector>
 
 #include "sphdrp/dispersion/time_integrator.hpp"
+#include "sphdrp/dispersion/gradient_operator.hpp"
 
 namespace sphdrp::plan {
 
@@ -27,9 +30,36 @@ struct CostModel {
   std::string provenance = "default constants (cost_model.hpp): duct solver, 1 thread, calibrated 2026-12-12";
 
   /// Seconds per particle-step for `neighbours` neighbours and `integrator`.
-  [[nodiscard]] double seconds_per_particle_step(int neighbours, Integrator integrator) const;
+  [[nodiscard]] double seconds_per_particle_step(double neighbours, Integrator integrator) const;
   /// Predicted wall time (s) of particles x steps.
-  [[nodiscard]] double wall_time(double particles, double steps, int neighbours, Integrator integrator) const;
+  [[nodiscard]] double wall_time(double particles, double steps, double neighbours, Integrator integrator) const;
+};
+
+/// The neighbours a particle really has in the duct's assembled operator
+/// (acoustics/duct_operator.hpp). On the square lattice between mirror walls `rows` particle
+/// rows apart, the lattice offsets o_j of a particle reach real particles through the walls'
+/// images (duct_scene.hpp: iy reflected about y = 0 and y = H, repeatedly), and the CSR pattern
+/// merges the images of one particle into one entry; the particle's own images join its
+/// diagonal. The count is the mean over the rows of the distinct real particles reached, the
+/// particle itself excluded. Far from the walls nothing merges (the lattice count); in a duct
+/// a few rows high most of a wide support folds: R = 5.1 dx over 3 rows, 88 lattice offsets ->
+/// 30.7 distinct neighbours. Without walls (or off the square lattice) it is the lattice count.
+class SceneNeighbours {
+public:
+  SceneNeighbours() = default;
+  /// `offsets` in units of dx (GradientOperator::offsets); `walls`: mirror walls in y on the
+  /// square lattice. Throws std::invalid_argument for a non-integer offset with walls.
+  SceneNeighbours(const std::vector<Vec3>& offsets, bool walls);
+  /// Mean distinct neighbours per particle for `rows` rows (>= 1).
+  [[nodiscard]] double at_rows(long rows) const;
+  [[nodiscard]] int lattice_count() const { return static_cast<int>(offsets_.size()); }
+
+private:
+  [[nodiscard]] double direct(long rows) const;
+  std::vector<std::array<long, 2>> offsets_;
+  bool walls_ = false;
+  long reach_ = 0;        ///< max |o_y|
+  double band_merges_ = 0; ///< merges in the two wall bands of a tall duct (independent of rows)
 };
 
 /// Times the duct solver (one thread, leapfrog, a 2D square lattice of about `particles`

@@ -42,7 +42,7 @@ std::vector<double> geometric(double x_min, double x_max, int n) {
 struct Operator {
   std::size_t choice = 0;
   double q = 0.0;
-  int neighbours = 0;
+  SceneNeighbours scene;
   double slope = 1.0;
   std::vector<StabilityLimit> limits;
   std::optional<ModifiedWavenumber> mw;
@@ -58,6 +58,29 @@ struct Combo {
 };
 
 int dim_of(LatticeKind k) { return Lattice(k).dim(); }
+
+long count_along(double extent, double dx) { return std::max(1L, std::lround(extent / dx)); }
+
+// Rows of particles across the width (2D and 3D), as the duct scene lays them out.
+long rows_across(const Problem& pr, double dx) { return dim_of(pr.lattice) == 1 ? 1 : count_along(pr.width, dx); }
+
+// Particles of the lattice block: round(extent / dx) per axis (the duct scene's layout).
+double particle_count(const Problem& pr, double dx) {
+  const double l = pr.length > 0 ? pr.length : pr.distance;
+  const auto n = static_cast<double>(count_along(l, dx));
+  switch (dim_of(pr.lattice)) {
+    case 1: return n;
+    case 2: return n * static_cast<double>(count_along(pr.width, dx));
+    default: return n * static_cast<double>(count_along(pr.width, dx)) * static_cast<double>(count_along(pr.depth, dx));
+  }
+}
+
+SceneNeighbours scene_neighbours(const GradientOperator& op, const Problem& pr) {
+  std::vector<Vec3> offs;
+  for (std::size_t j = 0; j < op.offsets.size(); ++j)
+    if (op.weights[j][0] != 0.0 || op.weights[j][1] != 0.0 || op.weights[j][2] != 0.0) offs.push_back(op.offsets[j]);
+  return SceneNeighbours(offs, pr.walls && pr.lattice == LatticeKind::square);
+}
 
 } // namespace
 
@@ -116,7 +139,28 @@ double predicted_phase_error(const ModifiedWavenumber& mw, Integrator integrator
                              double distance_times_kmax, int samples) {
   if (!(kdx_max > 0.0) || kdx_max > pi + 1e-12)
     throw std::invalid_argument(fmt::format("kdx_max: {} must be in (0, pi]", kdx_max));
-  const std::vector<double> x = geometric(std::min(1e-3, kdx_max / 10), kdx_max, std::max(samples, 8));
+  // The band's top: x_end with kbar_eff(x_end) = X (the wavenumber that carries omega_max).
+  auto keff = [&](double x) { return fully_discrete_point(mw, integrator, cfl, x).kbar_eff_dx; };
+  double lo = 0.0, hi = kdx_max;
+  if (keff(kdx_max) < kdx_max) { // a lagging scheme carries omega_max on a shorter wave
+    const double step = 0.005 * kdx_max;
+    double x = kdx_max, kx = keff(x);
+    while (kx < kdx_max) {
+      const double xn = std::min(pi, x + step);
+      const double kn = xn > x ? keff(xn) : kx;
+      if (!(kn > kx)) return std::numeric_limits<double>::infinity(); // peak passed: not carried
+      x = xn;
+      kx = kn;
+    }
+    lo = x - step;
+    hi = x;
+  }
+  for (int it = 0; it < 60 && hi - lo > 1e-13; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (keff(mid) < kdx_max ? lo : hi) = mid;
+  }
+  const double x_end = hi;
+  const std::vector<double> x = geometric(std::min(1e-3, x_end / 10), x_end, std::max(samples, 8));
   double worst = 0.0;
   for (double xi : x) {
     const FullyDiscretePoint p = fully_discrete_point(mw, integrator, cfl, xi);
@@ -146,8 +190,10 @@ Setting evaluate_setting(const Problem& pr, const KernelChoice& choice, double q
   s.dt = cfl * dx / pr.c0;
   s.kdx_max = pr.k_max() * dx;
   s.ppw = 2 * pi / s.kdx_max;
-  s.neighbours = static_cast<int>(op.offsets.size());
-  s.particles = pr.domain_measure() / std::pow(dx, lattice.dim());
+  const SceneNeighbours scene = scene_neighbours(op, pr);
+  s.particles = particle_count(pr, dx);
+  s.neighbours = scene.at_rows(rows_across(pr, dx));
+  s.lattice_neighbours = scene.lattice_count();
   s.steps = std::ceil(pr.effective_time_span() / s.dt);
   s.small_k_slope = mw.small_k_slope();
   s.predicted_error = s.kdx_max <= pi ? predicted_phase_error(mw, integrator, cfl, s.kdx_max, pr.k_max() * pr.distance)
@@ -184,14 +230,25 @@ std::optional<std::pair<double, double>> cheapest_x(const ModifiedWavenumber& mw
   return std::make_pair(lo, elo);
 }
 
-// E at every sample x_j (running maximum, as the grid does).
+// E at every sample X = x_j (planner.hpp): the band of frequencies omega <= c0 X / dx is carried
+// by the wavenumbers x with kbar_eff(x) <= X, i.e. x up to the first sample m with
+// kbar_eff(x_m) >= X (kbar_eff increases there; beyond its peak a frequency does not
+// propagate: E = infinity). E(X) = (dk / X) max_{x_i <= x_m} x_i |c_num/c0 - 1| (the sample x_m
+// included: an upper bound of the continuous maximum up to x_end <= x_m).
 std::vector<double> error_curve(const ModifiedWavenumber& mw, Integrator integ, double cfl, const std::vector<double>& x,
                                 double dk) {
-  std::vector<double> e(x.size());
-  double running = 0.0;
-  for (std::size_t j = 0; j < x.size(); ++j) {
+  const std::size_t n = x.size();
+  std::vector<double> g(n), keff(n), e(n, std::numeric_limits<double>::infinity());
+  for (std::size_t j = 0; j < n; ++j) {
     const FullyDiscretePoint p = fully_discrete_point(mw, integ, cfl, x[j]);
-    running = std::max(running, x[j] * std::abs(p.phase_velocity - 1.0));
+    g[j] = x[j] * std::abs(p.phase_velocity - 1.0);
+    keff[j] = p.kbar_eff_dx;
+  }
+  std::size_t m = 0;
+  double running = g[0];
+  for (std::size_t j = 0; j < n; ++j) {
+    while (m + 1 < n && keff[m] < x[j] && keff[m + 1] > keff[m]) running = std::max(running, g[++m]);
+    if (keff[m] < x[j]) break; // past the peak of kbar_eff: omega_max is not carried
     e[j] = dk * running / x[j];
   }
   return e;
@@ -218,13 +275,25 @@ void refine(PlanResult& res, const Problem& pr, const PlanOptions& opt, const st
                                  opt.samples);
       if (!bx) continue;
       const Setting s = make_setting(ops[i].choice, ops[i].q, cb.integrator, cb.cfl, cb.fraction, cb.limit,
-                                     ops[i].neighbours, ops[i].slope, bx->first, bx->second);
-      auto it = std::find_if(starts.begin(), starts.end(), [&](const Start& st) {
-        return st.choice == ops[i].choice && st.integ == cb.integrator;
-      });
-      if (it == starts.end()) starts.push_back({ops[i].choice, cb.integrator, ops[i].q, cb.fraction, s.predicted_wall_s});
-      else if (s.predicted_wall_s < it->wall) *it = {ops[i].choice, cb.integrator, ops[i].q, cb.fraction, s.predicted_wall_s};
+                                     ops[i].scene, ops[i].slope, bx->first, bx->second);
+      starts.push_back({ops[i].choice, cb.integrator, ops[i].q, cb.fraction, s.predicted_wall_s});
     }
+  // The three cheapest grid settings of every (kernel choice, integrator) start a search each:
+  // the valleys of (q, C) where the kernel's lag and the integrator's lead cancel can be several.
+  std::sort(starts.begin(), starts.end(), [](const Start& a, const Start& b) {
+    if (a.choice != b.choice) return a.choice < b.choice;
+    if (a.integ != b.integ) return a.integ < b.integ;
+    return a.wall < b.wall;
+  });
+  {
+    std::vector<Start> kept;
+    for (const Start& st : starts) {
+      const auto same = std::count_if(kept.begin(), kept.end(),
+                                      [&](const Start& k) { return k.choice == st.choice && k.integ == st.integ; });
+      if (same < 3) kept.push_back(st);
+    }
+    starts = std::move(kept);
+  }
 
   std::vector<std::optional<Setting>> found(starts.size());
   std::vector<std::size_t> trials(starts.size(), 0);
@@ -238,7 +307,7 @@ void refine(PlanResult& res, const Problem& pr, const PlanOptions& opt, const st
       struct Op {
         ModifiedWavenumber mw;
         double limit;
-        int neighbours;
+        SceneNeighbours scene;
         double slope;
       };
       std::map<double, std::optional<Op>> cache;
@@ -254,7 +323,7 @@ void refine(PlanResult& res, const Problem& pr, const PlanOptions& opt, const st
             if (l.integrator == st.integ) limit = l.cfl_max;
           ModifiedWavenumber mw(g, pr.direction, SymbolForm::acoustic);
           const double slope = mw.small_k_slope();
-          o.emplace(Op{std::move(mw), limit, static_cast<int>(g.offsets.size()), slope});
+          o.emplace(Op{std::move(mw), limit, scene_neighbours(g, pr), slope});
         } catch (const std::exception&) {
         }
         return cache.emplace(q, std::move(o)).first->second;
@@ -267,7 +336,7 @@ void refine(PlanResult& res, const Problem& pr, const PlanOptions& opt, const st
         const auto bx = cheapest_x(o->mw, st.integ, cfl, x, error_curve(o->mw, st.integ, cfl, x, dk), opt.kdx_min,
                                    pr.max_phase_error, dk, opt.samples);
         if (!bx) return std::nullopt;
-        return make_setting(st.choice, q, st.integ, cfl, f, o->limit, o->neighbours, o->slope, bx->first, bx->second);
+        return make_setting(st.choice, q, st.integ, cfl, f, o->limit, o->scene, o->slope, bx->first, bx->second);
       };
       double q = st.q, f = std::min(st.f, opt.max_cfl_fraction);
       std::optional<Setting> best = trial(q, f);
@@ -329,7 +398,7 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
   // Operators, built in parallel (the symbol maximum dominates).
   std::vector<Operator> ops;
   for (std::size_t c = 0; c < choices.size(); ++c)
-    for (double q : choices[c].q_values) ops.push_back({c, q, 0, 1.0, {}, std::nullopt, false});
+    for (double q : choices[c].q_values) ops.push_back({c, q, {}, 1.0, {}, std::nullopt, false});
   const std::vector<double> x = geometric(opt.kdx_min / 10, pi, opt.samples);
   std::vector<std::vector<Combo>> combos(ops.size());
   std::atomic<std::size_t> next{0};
@@ -342,7 +411,7 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
         const StabilityReport rep = stability_report(op, lattice);
         o.mw.emplace(op, pr.direction, SymbolForm::acoustic);
         o.limits = rep.limits;
-        o.neighbours = static_cast<int>(op.offsets.size());
+        o.scene = scene_neighbours(op, pr);
         o.slope = o.mw->small_k_slope();
         o.ok = true;
       } catch (const std::exception&) {
@@ -354,13 +423,7 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
           if (l.integrator == integ) limit = l.cfl_max;
         for (double f : opt.cfl_fractions) {
           Combo cb{i, integ, f * limit, f, limit, {}};
-          cb.error.resize(x.size());
-          double running = 0.0;
-          for (std::size_t j = 0; j < x.size(); ++j) {
-            const FullyDiscretePoint p = fully_discrete_point(*o.mw, integ, cb.cfl, x[j]);
-            running = std::max(running, x[j] * std::abs(p.phase_velocity - 1.0));
-            cb.error[j] = dk * running / x[j];
-          }
+          cb.error = error_curve(*o.mw, integ, cb.cfl, x, dk);
           combos[i].push_back(std::move(cb));
         }
       }
@@ -376,11 +439,10 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
   PlanResult res;
   res.problem = pr;
   res.cost_provenance = opt.cost.provenance;
-  const double measure = pr.domain_measure(), span = pr.effective_time_span();
-  const int dim = lattice.dim();
+  const double span = pr.effective_time_span();
   // A setting from its kernel choice, q, integrator, C and k_max dx = X.
   auto make_setting = [&](std::size_t choice, double q, Integrator integ, double cfl, double fraction, double limit,
-                          int neighbours, double slope, double X, double err) {
+                          const SceneNeighbours& scene, double slope, double X, double err) {
     const KernelChoice& ch = choices[choice];
     Setting s;
     s.kernel = ch.label();
@@ -396,8 +458,9 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
     s.dx = X / pr.k_max();
     s.dt = cfl * s.dx / pr.c0;
     s.ppw = 2 * pi / X;
-    s.neighbours = neighbours;
-    s.particles = measure / std::pow(s.dx, dim);
+    s.particles = particle_count(pr, s.dx);
+    s.neighbours = scene.at_rows(rows_across(pr, s.dx));
+    s.lattice_neighbours = scene.lattice_count();
     s.steps = std::ceil(span / s.dt);
     s.small_k_slope = slope;
     s.predicted_error = err;
@@ -406,7 +469,7 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
   };
   auto make = [&](const Combo& cb, double X, double err) {
     const Operator& o = ops[cb.op];
-    return make_setting(o.choice, o.q, cb.integrator, cb.cfl, cb.fraction, cb.limit, o.neighbours, o.slope, X, err);
+    return make_setting(o.choice, o.q, cb.integrator, cb.cfl, cb.fraction, cb.limit, o.scene, o.slope, X, err);
   };
 
   // Pool of (wall, error) over every combination and grid X >= kdx_min; Pareto front.

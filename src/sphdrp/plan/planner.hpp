@@ -13,8 +13,11 @@
 // kernel with s != 1 (the cubic spline at q = 1.02 on the square lattice, s = 1.011) can never
 // reach an E below that floor by refining dx, and the planner says so instead of recommending it.
 //
-// Cost model (cost_model.hpp): particles = measure / dx^d, steps = ceil(T / dt),
-// dt = C dx / c0, C a fraction of the exact stability limit (stability_report).
+// Cost model (cost_model.hpp): particles = the lattice's rows x columns (round(extent / dx) per
+// axis, at least 1, as the duct scene lays them out), steps = ceil(T / dt), dt = C dx / c0, C a
+// fraction of the exact stability limit (stability_report); neighbours = the distinct
+// neighbours of the assembled operator (SceneNeighbours: with the duct's mirror walls a support
+// wider than the duct folds onto few particles).
 //
 // Enumeration: every kernel choice (built-in kernels with and without the first-moment
 // correction; designed kernels from files at their design q) x q x integrator x CFL fraction;
@@ -50,6 +53,9 @@ struct Problem {
   double depth = 0.3;           ///< third extent (m; 3D)
   double time_span = 0.0;       ///< simulated time (s); 0: distance / c0
   Vec3 direction{1.0, 0.0, 0.0};
+  /// 2D square lattice: mirror walls at y = 0 and y = width, as the duct solver has them
+  /// (the cost model counts the operator's merged images); false: no walls across.
+  bool walls = true;
 
   /// Validates every value; throws std::invalid_argument naming the option ("--fmax: ...").
   void validate() const;
@@ -101,7 +107,8 @@ struct Setting {
   double dx = 0.0, dt = 0.0;
   double kdx_max = 0.0;      ///< k_max dx
   double ppw = 0.0;          ///< 2 pi / kdx_max at f_max
-  int neighbours = 0;
+  double neighbours = 0.0;    ///< distinct neighbours per particle in the scene (mean over rows)
+  int lattice_neighbours = 0; ///< lattice offsets inside the support
   double particles = 0.0, steps = 0.0;
   double small_k_slope = 1.0;
   double predicted_error = 0.0;  ///< E(dx), rad
