@@ -17,6 +17,7 @@ designs=(
   "drp_square_abs_robust2|--dim 2 --lattice square --radius 3.1 --objective kstar --criterion abs --tol 0.005 --robust-q 0.02 --starts 1"
   "drp_hex_abs|--dim 2 --lattice hex --radius 3.1 --objective kstar --criterion abs --tol 0.005"
   "drp_cubic_abs|--dim 3 --lattice cubic --radius 3.1 --objective kstar --criterion abs --tol 0.005 --directions 3 --starts 1 --max-symbol-norm 3"
+  "drp_square_leapfrog|--dim 2 --lattice square --radius 5.1 --objective kstar --criterion phase --tol 0.000318 --integrator leapfrog --cfl 1.4 --accumulated --starts 12"
 )
 if [ -n "${SPHDRP_ONLY:-}" ]; then
   sel=()

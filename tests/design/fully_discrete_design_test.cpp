@@ -4,6 +4,7 @@
 //   kbar dx = 2 sum_j a_j sin(j x),  a_j = -dW/dr(j dx),
 //   leapfrog c_num/c0 = 2 asin(C kbar/2) / (C x),  stable iff C max|kbar| <= 2.
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 
 #include "common/test_support.hpp"
 #include "sphdrp/design/design.hpp"
+#include "sphdrp/dispersion/fully_discrete.hpp"
 #include "sphdrp/kernels/kernel_file.hpp"
 
 namespace sphdrp {
@@ -145,6 +147,29 @@ TEST(FullyDiscreteDesign, BadRequestsNameTheOption) {
   r = line_request(1.0, true);
   r.integrator.reset();
   EXPECT_TRUE(StartsWith(msg(r), "--accumulated:"));
+}
+
+TEST(FullyDiscreteDesign, ShippedLeapfrogKernelMeasuresWhatItsFileSays) {
+  // data/kernels/drp_square_leapfrog.json: square lattice, R = 5.1 dx, leapfrog at C = 1.4,
+  // the accumulated criterion at tol = 3.18e-4 = E / (D k_max) for E = 0.1 rad over 50 wavelengths.
+  const std::filesystem::path p =
+      std::filesystem::path(SPHDRP_SOURCE_DIR) / "data" / "kernels" / "drp_square_leapfrog.json";
+  const KernelFile f = read_kernel_file(p);
+  const Kernel k = load_kernel_file(p);
+  ASSERT_TRUE(f.objective.integrator && f.objective.cfl);
+  const Integrator in = parse_integrator(*f.objective.integrator);
+  const Lattice square(LatticeKind::square);
+  const auto a = design::measure(k, f.design_q, square, Criterion::phase, f.objective.tol, SymbolForm::acoustic, in,
+                                 *f.objective.cfl, f.objective.accumulated);
+  EXPECT_NEAR(a.kstar_dx, f.achieved.kstar_dx, 1e-9);
+  EXPECT_NEAR(a.max_symbol_norm, f.achieved.max_symbol_norm, 1e-9);
+  EXPECT_GE(a.kstar_dx, 1.7); // 3.7 points per wavelength at the band's top, every direction
+  ASSERT_TRUE(a.cfl_limit.has_value());
+  EXPECT_LT(*f.objective.cfl, *a.cfl_limit); // stable at its design C
+  EXPECT_NEAR(a.small_k_slope, 1.0, 1e-12);
+  // Along x directly: the reach of the scheme at the design C.
+  const ModifiedWavenumber mw(sph_gradient(k, f.design_q, square), {1, 0, 0}, SymbolForm::acoustic);
+  EXPECT_GE(fully_discrete_reach(mw, in, *f.objective.cfl, f.objective.tol), a.kstar_dx - 1e-9);
 }
 
 } // namespace
