@@ -215,21 +215,16 @@ TEST(ValidateOnDuct, CubicLeapfrogMeasuresTheExactModePhase) {
   }
   EXPECT_GT(v.mode_error_fmax, 0.1);
   EXPECT_NEAR(v.measured_error, v.mode_error, 1e-6);
-  // The planner's fixed-k model differs from the fixed-omega phase by c0/c_g to first order:
-  // at f_max c_g/c0 = 0.9953, a 0.5 % difference, explained to 1e-3 of the error. (At the
-  // band's largest |error| d/dk [k (c_num - c0)] = c_g - c0 = 0, so the maxima nearly agree.)
+  // Leapfrog: no damping, so the planner's model (the real root k_r) is the exact mode. The
+  // fixed-wavenumber form differs from the fixed-omega phase by c0/c_g to first order: at f_max
+  // c_g/c0 = 0.9953, a 0.5 % difference, explained to 1e-3 of the error. (At the band's largest
+  // |error| d/dk [k (c_num - c0)] = c_g - c0 = 0, so the maxima nearly agree.)
   const PhaseSample& last = v.samples.back();
-  EXPECT_NEAR(last.mode, last.predicted / last.group_velocity, 1e-3 * std::abs(last.mode));
-  EXPECT_GT(std::abs(last.mode - last.predicted), 3e-3 * std::abs(last.mode));
+  for (const PhaseSample& p : v.samples) EXPECT_NEAR(p.predicted, p.mode, 1e-12) << "f = " << p.frequency << " Hz";
+  EXPECT_NEAR(last.mode, last.fixed_wavenumber / last.group_velocity, 1e-3 * std::abs(last.mode));
+  EXPECT_GT(std::abs(last.mode - last.fixed_wavenumber), 3e-3 * std::abs(last.mode));
 }
 
-// The case that misled the old measurement: the planner's recommendation for E = 0.1 rad over
-// 17 m at 1 kHz (designed kernel q = 1.55, RK4 at 0.5 C_max, 7.19 PPW), here over 4 m in a
-// duct 2 particles high. Its frequencies between f_max and the branch's top (1.9 f_max) trail
-// the pulse for tens of ms; the rectangular window [t_c - 3 t0, t_c + 3 t0] cut them and
-// measured 0.0283 rad against 0.0237 exact (up to 5.6e-3 rad off; with that window restored
-// this test fails). The tapered windows: 5e-6 rad. Bound 1e-4 rad, the same for the
-// half-length windows: 20 times the deviation measured, 50 times below the old error.
 TEST(ValidateOnDuct, DesignedKernelRk4WithASlowOutOfBandTrainMeasuresTheExactMode) {
   Problem pr;
   pr.fmax = 1000.0;
@@ -250,6 +245,9 @@ TEST(ValidateOnDuct, DesignedKernelRk4WithASlowOutOfBandTrainMeasuresTheExactMod
   }
   EXPECT_NEAR(v.mode_error, 0.0237, 5e-4);
   EXPECT_NEAR(v.measured_error, v.mode_error, 1e-4);
+  // RK4: the planner's model (phase-only root) misses the damping's second-order coupling,
+  // a few 1e-5 rad here; bounded by 1e-4.
+  EXPECT_NEAR(v.predicted_error, v.mode_error, 1e-4);
 }
 
 TEST(ValidateOnDuct, RefusesCorrectedKernels) {

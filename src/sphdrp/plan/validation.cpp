@@ -129,6 +129,7 @@ ValidationRun validate_on_duct(const Problem& pr, const Setting& s, const CostMo
   // The exact modes of the band and their largest group delay per metre,
   // max (1/c_g - 1/c0) (c_g from the fully discrete relation at Re k dx; floored at c0/4 so
   // that a band reaching the top of the branch does not ask for an unbounded duct).
+  const acoustics::DiscreteDispersion phase_only(op, s.integrator, s.dx, s.dt, pr.c0);
   std::vector<complex> k_mode(omega.size());
   double slowness_excess = 0.0;
   for (std::size_t m = 0; m < omega.size(); ++m) {
@@ -202,7 +203,9 @@ ValidationRun validate_on_duct(const Problem& pr, const Setting& s, const CostMo
     PhaseSample ps;
     ps.frequency = omega[m] / (2 * pi);
     ps.measured = phi[m];
-    ps.predicted = -v.probe_distance * k * (fp.phase_velocity - 1.0);
+    const acoustics::DiscreteMode real_mode = phase_only.at(omega[m]);
+    ps.predicted = real_mode.propagating ? v.probe_distance * (real_mode.k - k) : std::numeric_limits<double>::infinity();
+    ps.fixed_wavenumber = -v.probe_distance * k * (fp.phase_velocity - 1.0);
     ps.mode = v.probe_distance * (k_mode[m].real() - k);
     ps.uncertainty = std::abs(phi[m] - phi_half[m]);
     ps.amplitude1 = std::abs(dft(run.t, p1.p, omega[m], v.window1)) / p1_zero;

@@ -33,11 +33,17 @@
 // 7e-3 rad; with the window above the measurement agrees with the exact mode to 8e-6 rad.
 //
 // Predictions at the same omega:
-//  - the planner's model (predicted_*): -d k (c_num(k dx)/c0 - 1), k = omega/c0, the phase
-//    error of a wave of fixed wavenumber k (fully_discrete.hpp, planner.hpp);
+//  - the planner's model (predicted_*): d (k_r(omega) - omega/c0) = d k_r (1 - c_num(k_r)/c0),
+//    k_r the real wavenumber to which the integrator's phase alone assigns omega
+//    (discrete_phase(nu(k_r)) = omega dt; acoustics::DiscreteDispersion): the error the
+//    planner bounds over the band omega <= omega_max (planner.hpp, since commit 6d45cb5);
 //  - the exact mode (mode_*): d (Re k(omega) - omega/c0), k(omega) the complex wavenumber with
-//    which the fully discrete scheme carries a real frequency omega (mode_wavenumber below).
-//    To first order the two differ by the factor c0/c_g: a phase error at fixed omega is
+//    which the fully discrete scheme carries a real frequency omega (mode_wavenumber below);
+//    it differs from the planner's model only for RK4, by the second-order coupling of the
+//    damping into the phase, Re k - k_r ~ -k_i gamma'/c_g (-7e-5 rad on the recommendation);
+//  - the fixed-wavenumber form (samples[].fixed_wavenumber): -d k (c_num(k)/c0 - 1) at
+//    k = omega/c0, the planner's model before 6d45cb5. It is the error of a fixed wavenumber,
+//    not of a fixed frequency; to first order the two differ by the factor c0/c_g:
 //    d (k(omega) - omega/c0) ~ d (omega - omega_num(k)) / c_g = (c0/c_g) d k (1 - c_num/c0).
 // Both are compared as the maximum of |.| over 48 frequencies up to f_max (the planner's E) and
 // at f_max itself. measurement_uncertainty is max over the band of |phi - phi'|, phi' measured
@@ -93,8 +99,9 @@ struct SpectralWindow {
 struct PhaseSample {
   double frequency = 0.0;   ///< Hz
   double measured = 0.0;    ///< phi (rad, signed, unwrapped)
-  double predicted = 0.0;   ///< the planner's model -d k (c_num/c0 - 1) (rad, signed)
-  double mode = 0.0;        ///< exact mode d (Re k(omega) - omega/c0) (rad, signed)
+  double predicted = 0.0;   ///< the planner's model d (k_r - omega/c0) (rad, signed; inf: not carried)
+  double mode = 0.0;        ///< exact mode d (Re k(omega) - omega/c0) (rad, signed; NaN: not carried)
+  double fixed_wavenumber = 0.0; ///< -d k (c_num(k)/c0 - 1) at k = omega/c0 (rad, signed)
   double uncertainty = 0.0; ///< |phi - phi'| (shorter windows)
   double amplitude1 = 0.0;  ///< |P1(omega)| / |P1(0)|
   double amplitude2 = 0.0;  ///< |P2(omega)| / |P1(0)|
@@ -104,7 +111,7 @@ struct PhaseSample {
 struct ValidationRun {
   Setting setting;
   double probe_distance = 0.0;       ///< d between the two probe particles (m)
-  double predicted_error = 0.0;      ///< max |planner's model| over f <= f_max (rad)
+  double predicted_error = 0.0;      ///< max |planner's model| over the 48 frequencies (rad)
   double measured_error = 0.0;       ///< max |phi| over f <= f_max (rad)
   double mode_error = 0.0;           ///< max |exact mode| over f <= f_max (rad)
   double predicted_error_fmax = 0.0; ///< |planner's model (f_max)|
