@@ -30,7 +30,8 @@
 // record's energy lies outside that window). Cutting that train abruptly leaked a ripple of
 // +-0.025 rad into the phase at every frequency of the band: 0.123 rad at f_max against
 // 0.1002 rad for the exact mode. The whole record without a taper (2 m margin) still missed by
-// 7e-3 rad; with the window above the measurement agrees with the exact mode to 8e-6 rad.
+// 7e-3 rad; with the window above the measurement agrees with the exact mode to 8e-6 rad
+// (and to at most 8e-5 rad on every setting of the plan README's validation table).
 //
 // Predictions at the same omega:
 //  - the planner's model (predicted_*): d (k_r(omega) - omega/c0) = d k_r (1 - c_num(k_r)/c0),
@@ -40,17 +41,16 @@
 //  - the exact mode (mode_*): d (Re k(omega) - omega/c0), k(omega) the complex wavenumber with
 //    which the fully discrete scheme carries a real frequency omega (mode_wavenumber below);
 //    it differs from the planner's model only for RK4, by the second-order coupling of the
-//    damping into the phase, Re k - k_r ~ -k_i gamma'/c_g (-7e-5 rad on the recommendation);
+//    damping into the phase, Re k - k_r ~ -k_i gamma'/c_g (-5e-5 rad on the recommendation);
 //  - the fixed-wavenumber form (samples[].fixed_wavenumber): -d k (c_num(k)/c0 - 1) at
 //    k = omega/c0, the planner's model before 6d45cb5. It is the error of a fixed wavenumber,
 //    not of a fixed frequency; to first order the two differ by the factor c0/c_g:
 //    d (k(omega) - omega/c0) ~ d (omega - omega_num(k)) / c_g = (c0/c_g) d k (1 - c_num/c0).
 // Both are compared as the maximum of |.| over 48 frequencies up to f_max (the planner's E) and
 // at f_max itself. measurement_uncertainty is max over the band of |phi - phi'|, phi' measured
-// with windows half as long (taper L/2 ending at t_s + L/2): a bound on what the window leaves
-// out, since the truncation error falls quickly with the window's length (measured: the
-// half-length windows miss the exact mode by up to 1e-5 rad on the RK4 settings of the
-// recommendation's front, the full-length ones by up to 9e-6 rad).
+// with windows half as long (taper L/2 ending at t_s + L/2): an estimate of what the window
+// leaves out, not a bound (measured on the README's settings: the deviation from the exact
+// mode is between 0 and 6 times this estimate, and at most 8e-5 rad).
 //
 // Wall time: the duct's measured stepping time against CostModel::wall_time for the run's
 // particle count (inflow zone, margin and PML included) and step count.
