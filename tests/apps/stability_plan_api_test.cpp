@@ -170,6 +170,19 @@ TEST(PlanApi, ChecksNameTheOptionFirst) {
                          "--lattice: 'hex' is a 2D lattice but --dim is 1"));
 }
 
+TEST(PlanApi, WallsFoldTheSupportWithoutThemEveryLatticeNeighbourCounts) {
+  // plan::Problem::walls (cost_model.hpp, SceneNeighbours): between the duct's mirror walls the
+  // images of one particle merge, so a particle near a wall has fewer distinct neighbours.
+  const Document with = plan(small_plan(), "test");
+  PlanRequest r = small_plan();
+  r.walls = false;
+  const Document without = plan(r, "test");
+  const Json& a = with.fields["recommendation"];
+  const Json& b = without.fields["recommendation"];
+  EXPECT_LT(a["neighbours"].get<double>(), a["lattice_neighbours"].get<double>());
+  EXPECT_EQ(b["neighbours"].get<double>(), b["lattice_neighbours"].get<double>());
+}
+
 TEST(PlanApi, CostConstantsScaleTheWallTimeOnly) {
   const Document a = plan(small_plan(), "test");
   PlanRequest r = small_plan();

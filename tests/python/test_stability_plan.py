@@ -143,6 +143,18 @@ def test_plan_equals_cli(sp, cli):
     assert (np.diff(wall) >= 0).all() and (np.diff(err) < 0).all()
 
 
+def test_plan_options_added_to_the_planner_equal_cli(sp, cli):
+    # Problem::walls and the refinement's PlanOptions (--no-walls, --no-refine, --max-cfl-fraction).
+    py = sp.plan(**PLAN_KW, walls=False, refine=False, samples=120)
+    _same_document(_cli_json(cli, "plan", *PLAN_ARGS, "--no-walls", "--no-refine", "--samples", "120"), py)
+    assert py["refinement_trials"] == 0
+    rec = py["recommendation"]
+    assert rec["neighbours"] == rec["lattice_neighbours"]  # no wall images to merge
+    py = sp.plan(**PLAN_KW, max_cfl_fraction=0.6)
+    _same_document(_cli_json(cli, "plan", *PLAN_ARGS, "--max-cfl-fraction", "0.6"), py)
+    assert py["recommendation"]["cfl_fraction"] <= 0.6
+
+
 def test_plan_exposes_the_planner_settings(sp):
     # Fields of PlanOptions and Problem that the CLI offers as --samples / --cost-t-* (or not at all):
     # the cost model scales the predicted wall time linearly, leaving the errors as they are.

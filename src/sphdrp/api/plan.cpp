@@ -128,42 +128,27 @@ std::vector<plan::KernelChoice> kernel_choices(const PlanRequest& req) {
   return out;
 }
 
-// Problem::walls and Setting::lattice_neighbours where this build's planner.hpp declares them
-// (see plan.hpp); a template so that the discarded branch is not compiled.
-template <class P> void set_walls(P& problem, const PlanRequest& req) {
-  if constexpr (requires { problem.walls; }) {
-    if (req.walls) problem.walls = *req.walls;
-  } else if (req.walls && !*req.walls) {
-    throw std::invalid_argument("--no-walls: this build's planner has no walls option");
-  }
-}
-
-template <class S> void add_lattice_neighbours(Json& j, const S& s) {
-  if constexpr (requires { s.lattice_neighbours; }) j["lattice_neighbours"] = s.lattice_neighbours;
-}
-
 Json setting_json(const plan::Setting& s) {
-  Json j{{"kernel", s.kernel},
-         {"kernel_source", s.kernel_source},
-         {"builtin", s.builtin},
-         {"correction", to_string(s.correction)},
-         {"q", s.q},
-         {"integrator", to_string(s.integrator)},
-         {"dx", s.dx},
-         {"dt", s.dt},
-         {"cfl", s.cfl},
-         {"cfl_fraction", s.cfl_fraction},
-         {"cfl_limit", s.cfl_limit},
-         {"kdx_max", s.kdx_max},
-         {"ppw", s.ppw},
-         {"neighbours", s.neighbours}};
-  add_lattice_neighbours(j, s);
-  j["particles"] = s.particles;
-  j["steps"] = s.steps;
-  j["small_k_slope"] = s.small_k_slope;
-  j["predicted_error"] = number_or_null(s.predicted_error);
-  j["predicted_wall_s"] = number_or_null(s.predicted_wall_s);
-  return j;
+  return Json{{"kernel", s.kernel},
+              {"kernel_source", s.kernel_source},
+              {"builtin", s.builtin},
+              {"correction", to_string(s.correction)},
+              {"q", s.q},
+              {"integrator", to_string(s.integrator)},
+              {"dx", s.dx},
+              {"dt", s.dt},
+              {"cfl", s.cfl},
+              {"cfl_fraction", s.cfl_fraction},
+              {"cfl_limit", s.cfl_limit},
+              {"kdx_max", s.kdx_max},
+              {"ppw", s.ppw},
+              {"neighbours", s.neighbours},
+              {"lattice_neighbours", s.lattice_neighbours},
+              {"particles", s.particles},
+              {"steps", s.steps},
+              {"small_k_slope", s.small_k_slope},
+              {"predicted_error", number_or_null(s.predicted_error)},
+              {"predicted_wall_s", number_or_null(s.predicted_wall_s)}};
 }
 
 } // namespace
@@ -217,7 +202,7 @@ Document plan(const PlanRequest& req, const std::string& command_line) {
   problem.depth = req.depth;
   problem.time_span = req.time_span.value_or(0.0);
   problem.direction = req.direction;
-  set_walls(problem, req);
+  if (req.walls) problem.walls = *req.walls;
 
   plan::PlanOptions po;
   po.kernels = kernel_choices(req);

@@ -10,9 +10,7 @@
 // The request holds every field of plan::Problem and plan::PlanOptions as plain values (names,
 // numbers), so that this header needs no sphdrp::plan type: sphdrp::api links sphdrp::plan
 // PRIVATE. An unset optional takes the planner's own default (plan::PlanOptions{}), so a
-// default changed in planner.hpp reaches the CLI and Python unchanged. `walls` maps onto
-// Problem::walls where this build's planner.hpp declares it (being added while this was
-// written); without it, walls = false throws (the planner then has no walls to remove).
+// default changed in planner.hpp reaches the CLI and Python unchanged.
 //
 // JSON keys: recommendation, best_builtin (null with builtin_reason), speedup_vs_builtin, front
 // (the table; with validate > 0 the JSON member `front`, and the table becomes `validation`),
