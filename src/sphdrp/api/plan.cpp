@@ -73,8 +73,9 @@ void validate_on_duct(const PlanRequest& req, const plan::PlanResult& r, const p
                        "dt",            "ppw",              "particles",
                        "steps",         "probe_distance",   "predicted_error",
                        "measured_error", "error_ratio",     "predicted_error_fmax",
-                       "measured_error_fmax", "predicted_wall_s", "measured_wall_s",
-                       "wall_ratio",    "within_targets"};
+                       "measured_error_fmax", "mode_error",     "measurement_uncertainty",
+                       "source_bandwidth", "predicted_wall_s", "measured_wall_s",
+                       "wall_ratio",    "meets_e",          "within_targets"};
   doc.table.rows.clear();
   int within = 0;
   for (const auto& [role, s] : chosen) {
@@ -83,13 +84,16 @@ void validate_on_duct(const PlanRequest& req, const plan::PlanResult& r, const p
     within += ok ? 1 : 0;
     doc.table.rows.push_back({role, s.kernel, s.q, to_string(s.integrator), s.cfl_fraction, s.dx, s.dt, s.ppw,
                               v.particles, v.steps, v.probe_distance, v.predicted_error, v.measured_error,
-                              v.error_ratio(), v.predicted_error_fmax, v.measured_error_fmax, v.predicted_wall_s,
-                              v.measured_wall_s, v.wall_ratio(), ok});
+                              v.error_ratio(), v.predicted_error_fmax, v.measured_error_fmax, v.mode_error,
+                              v.measurement_uncertainty, plan::validation_bandwidth(r.problem.fmax, s.dt),
+                              v.predicted_wall_s, v.measured_wall_s, v.wall_ratio(),
+                              v.measured_error <= r.problem.max_phase_error, ok});
   }
   doc.fields["validation_runs"] = chosen.size();
   doc.fields["validation_within_targets"] = within;
   doc.metadata["validation"] =
-      "duct (sphdrp::acoustics, 1 thread), probes on the axis --distance apart, source bandwidth B = pi fmax; "
+      "duct (sphdrp::acoustics, 1 thread), probes on the axis --distance apart, source bandwidth B = min(pi fmax, "
+      "the bound that keeps the step's alias of 1/dt - fmax below 1e-4 of fmax's amplitude); "
       "phase error max over 48 frequencies <= fmax of |arg(P2 conj(P1) exp(-i omega d/c0))|; targets: error ratio "
       "within 1.5x, wall ratio within 2x";
 }
@@ -224,10 +228,14 @@ Document plan(const PlanRequest& req, const std::string& command_line) {
   Document doc;
   doc.metadata = metadata_json(
       command_line,
-      Json{{"error_model", "E(dx) = max over 0 < k <= k_max of D k |c_num(k dx)/c0 - 1|, c_num the fully discrete "
-                           "phase speed (acoustic symbol along x times the integrator's phase), k_max = 2 pi fmax/c0"},
+      Json{{"error_model", "E(dx) = max over 0 < omega <= 2 pi fmax of D |k(omega) - omega/c0|, k(omega) the "
+                           "wavenumber with which the fully discrete scheme (acoustic symbol along x times the "
+                           "integrator's phase) carries frequency omega; equals max D k |c_num/c0 - 1| over the "
+                           "wavenumbers with kbar_eff <= k_max dx"},
            {"cost_model", "wall = particles x steps x stages x (t_particle + t_pair x neighbours); particles = "
-                          "domain / dx^d, steps = ceil(T / dt), dt = C dx / c0, stages: leapfrog 1, rk4 4"},
+                          "round(extent/dx) per axis, neighbours = distinct particles of the assembled operator "
+                          "(mirror walls fold a support wider than the duct), steps = ceil(T / dt), dt = C dx / c0, "
+                          "stages: leapfrog 1, rk4 4"},
            {"cost_provenance", r.cost_provenance},
            {"cfl", "C = c0 dt / dx, a fraction of the exact stability limit (sphdrp stability)"}});
   const auto& p = r.problem;

@@ -9,11 +9,12 @@
 // stage: the two operator products) are calibrated on this machine by timing the duct solver
 // (sphdrp::acoustics::DuctSolver, one thread, assembled operators) at two q values and solving
 // the two equations (calibrate_cost_model, `sphdrp plan --calibrate`). The defaults are the
-// mean of two such calibrations on 2026-12-12 on the team's shared 2-core build machine
-// (18600 particles, 200 steps, cubic spline at q = 1.02 and 3.02: 54-60 ns per particle-step
-// at 12 neighbours, 312-347 ns at 112): t_particle = 24 ns, t_pair = 2.7 ns. An earlier
-// measurement on the same machine under heavier load (`sphdrp duct --dx 0.01 --threads 1`)
-// gave 69 and 584 ns: expect +-40 % with the machine's load.
+// median of three such calibrations on 2026-12-12 10:19 UTC on the project's 2-core machine at
+// load 0.3-1.2 (18600 particles, 200 steps, cubic spline at q = 1.02 and 3.02 in the 0.3 m
+// duct: 17.1-18.9 ns per particle-step at 11.7 distinct neighbours, 136-156 ns at 102.5):
+// t_particle = 1.9 ns, t_pair = 1.36 ns. The same calibration under the heavy load of parallel
+// builds gave 54-60 and 312-347 ns (t_particle 24 ns, t_pair 2.7 ns, the previous defaults):
+// a loaded machine runs up to 3x slower, which is why `--calibrate` exists.
 
 #include <array>
 #include <string>
@@ -25,9 +26,9 @@
 namespace sphdrp::plan {
 
 struct CostModel {
-  double t_particle = 2.4e-8; ///< s per particle and stage
-  double t_pair = 2.7e-9;     ///< s per neighbour pair and stage
-  std::string provenance = "default constants (cost_model.hpp): duct solver, 1 thread, calibrated 2026-12-12";
+  double t_particle = 1.9e-9; ///< s per particle and stage
+  double t_pair = 1.36e-9;    ///< s per neighbour pair and stage
+  std::string provenance = "default constants (cost_model.hpp): duct solver, 1 thread, calibrated 2026-12-12 at load < 1.2";
 
   /// Seconds per particle-step for `neighbours` neighbours and `integrator`.
   [[nodiscard]] double seconds_per_particle_step(double neighbours, Integrator integrator) const;

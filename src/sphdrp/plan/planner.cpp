@@ -551,10 +551,11 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
 
   // Why kernel choices fail: the smallest floor D k_max |s - 1| over their q values.
   for (std::size_t c = 0; c < choices.size(); ++c) {
-    bool feasible = false;
+    bool feasible = false, usable = false;
     double floor = std::numeric_limits<double>::infinity(), floor_q = 0.0;
     for (std::size_t i = 0; i < ops.size(); ++i) {
       if (ops[i].choice != c || !ops[i].ok) continue;
+      usable = true;
       const double f = dk * std::abs(ops[i].slope - 1.0);
       if (f < floor) {
         floor = f;
@@ -565,6 +566,16 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
           if (x[j] >= opt.kdx_min * (1 - 1e-12) && cb.error[j] <= pr.max_phase_error) feasible = true;
     }
     if (feasible) continue;
+    if (!usable) {
+      std::string dims;
+      for (int d = 1; d <= 3; ++d)
+        if (choices[c].kernel.supports_dim(d)) dims += (dims.empty() ? "" : ", ") + std::to_string(d) + "D";
+      res.infeasible.push_back({choices[c].label(), choices[c].q_values.empty() ? 0.0 : choices[c].q_values.front(),
+                                std::numeric_limits<double>::quiet_NaN(),
+                                fmt::format("not defined on the {} lattice (the kernel is valid in {})",
+                                            lattice.name(), dims.empty() ? "no dimension" : dims)});
+      continue;
+    }
     Infeasible inf{choices[c].label(), floor_q, floor, ""};
     if (floor > pr.max_phase_error)
       inf.reason = fmt::format(

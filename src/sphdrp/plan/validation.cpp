@@ -112,6 +112,13 @@ std::complex<double> mode_wavenumber(const GradientOperator& op, Integrator inte
   return std::conj(z) / dx;
 }
 
+double validation_bandwidth(double fmax, double dt) {
+  const double w_max = 2 * pi * fmax, w_alias = 2 * pi / dt - w_max;
+  const double nominal = pi * fmax;
+  if (!(w_alias > w_max)) return nominal; // dt too coarse for f_max: nothing to gain
+  return std::min(nominal, std::sqrt((w_alias * w_alias - w_max * w_max) / (4.0 * std::log(1.0 / alias_ratio))));
+}
+
 ValidationRun validate_on_duct(const Problem& pr, const Setting& s, const CostModel& cost, double lead, double margin) {
   pr.validate();
   if (s.correction != Correction::none)
@@ -148,7 +155,7 @@ ValidationRun validate_on_duct(const Problem& pr, const Setting& s, const CostMo
   c.integrator = s.integrator;
   c.c0 = pr.c0;
   c.height = pr.width;
-  c.bandwidth = pi * pr.fmax;
+  c.bandwidth = validation_bandwidth(pr.fmax, s.dt);
   c.threads = 1;
   c.quiet = true;
   // The inflow zone is about kappa q columns wide; put the first probe `lead` beyond it.

@@ -3,7 +3,8 @@
 //
 // A planned setting is run on the 2D duct (sphdrp::acoustics, one thread) with two probes on
 // the axis a distance d = the problem's distance apart, the first `lead` metres downstream of
-// the inflow zone, and the source bandwidth B = pi f_max (1/s), so that the pulse's spectrum
+// the inflow zone, and the source bandwidth B = validation_bandwidth(f_max, dt) (below; pi f_max
+// unless the time step is coarse), so that the pulse's spectrum
 // exp(-omega^2 / 4 B^2) is still e^-1 of its peak at f_max and the phases there are measurable.
 //
 // Measured phase error at angular frequency omega (cross-spectrum of the two probe records):
@@ -65,6 +66,17 @@
 #include "sphdrp/plan/planner.hpp"
 
 namespace sphdrp::plan {
+
+/// The inflow zone imposes the exact pulse at the step times t_n, so the part of its spectrum
+/// above the step's Nyquist frequency 1/(2 dt) folds back into the band: the frequency
+/// 1/dt - f_max lands on f_max. The source bandwidth keeps that alias below alias_ratio of the
+/// band's top, |S(2 pi/dt - w_max)| / |S(w_max)| <= alias_ratio with S(w) = exp(-w^2 / 4B^2):
+///   B = min(pi f_max, sqrt((w_a^2 - w_max^2) / (4 ln(1/alias_ratio)))),  w_a = 2 pi/dt - w_max.
+/// Measured on the leapfrog kernel at 3.6 PPW (dt = 3.9e-4 s, aliases of 1.56 kHz onto 1 kHz):
+/// B = pi f_max put 0.45 rad of alias into the measured phase near f_max; B = 1255 /s (this
+/// rule) leaves < 3e-3 rad. At fine steps (dt < 1 / (3.5 f_max) or so) B stays pi f_max.
+inline constexpr double alias_ratio = 1e-4;
+[[nodiscard]] double validation_bandwidth(double fmax, double dt);
 
 /// A probe record's analysis window: w = 1 for t <= taper_start, a Hann taper to 0 at
 /// taper_start + taper_length, 0 after (see above).
