@@ -231,11 +231,14 @@ def duct(*, config: str | None = None, kernel: str | None = None, q: float | Non
          dx: float | None = None, dt: float | None = None, integrator: str | None = None,
          length: float | None = None, height: float | None = None, pml_layers: int | None = None,
          pml_alpha: float | None = None, pml_order: int | None = None, probe=None,
-         t_end: float | None = None, operator: str | None = None, threads: int | None = None,
-         allow_unstable: bool = False, rho0: float | None = None, c0: float | None = None,
+         t_end: float | None = None, operator: str | None = None, precision: str | None = None,
+         threads: int | None = None, allow_unstable: bool = False, rho0: float | None = None, c0: float | None = None,
          pml_reference: bool = False, out: str | None = None) -> dict:
     """``sphdrp duct``: the 2D duct of Section 5 (Figure 6). Options not given take the
-    command line's defaults (Table 1); ``probe`` is a list of (x, y) in metres or "x,y".
+    command line's defaults (Table 1); ``probe`` is a list of (x, y) in metres or "x,y";
+    ``precision`` is ``--precision``: "double" (default) or "single" (fields, weights and time
+    stepping in float; assembly, exact solution and outputs stay double; needs the assembled
+    operator). The summary's "precision" names the one used.
 
     Returns {"summary": the summary.json dict, "probes": [NumPy columns t, p, p_exact,
     p_predicted, u, v per probe], "dispersion": the dispersion_measured.csv columns or None}.
@@ -250,7 +253,7 @@ def duct(*, config: str | None = None, kernel: str | None = None, q: float | Non
     raw = core.duct(config=config, kernel=kernel, q=q, dx=dx, dt=dt, integrator=integrator,
                     length=length, height=height, pml_layers=pml_layers, pml_alpha=pml_alpha,
                     pml_order=pml_order, probe=probe, t_end=t_end, operator=operator,
-                    threads=threads, allow_unstable=allow_unstable, rho0=rho0, c0=c0,
+                    precision=precision, threads=threads, allow_unstable=allow_unstable, rho0=rho0, c0=c0,
                     pml_reference=pml_reference)
     import json as _json
     from . import io as _io
@@ -297,21 +300,33 @@ def design(*, dim: int | None = None, lattice: str | None = None, radius: float 
            q: float | None = None, directions: int | None = None, objective: str = "kstar",
            eta: str | float = "sweep", criterion: str = "abs", tol: float = 0.005,
            form: str = "acoustic", robust_q: float | None = None, no_consistency: bool = False,
-           nonneg: bool = False, max_symbol_norm: float | None = None, algorithm: str = "slsqp",
+           nonneg: bool = False, max_symbol_norm: float | None = None,
+           integrator: str | None = None, cfl: float | None = None, accumulated: bool = False,
+           algorithm: str = "slsqp",
            starts: int = 4, seed: int = 1, max_evaluations: int = 3000, name: str | None = None,
            out: str | None = None, progress: bool = False) -> dict:
     """``sphdrp design``: a DRP-style kernel optimised with NLopt (keyword arguments are the
     options; ``no_consistency``/``nonneg`` the flags). Returns {"file": the kernel file (the
     JSON `sphdrp design` writes, as a dict; its provenance names this call), "json": its text,
     "kernel": the sphdrp.Kernel, "optimiser_status", "evaluations"}. With ``out`` the file is
-    also written, and ``sphdrp.curve(kernel=out)`` etc. use it (q defaults to the design q)."""
+    also written, and ``sphdrp.curve(kernel=out)`` etc. use it (q defaults to the design q).
+
+    Fully discrete design (``--integrator``, ``--cfl``, ``--accumulated``): ``integrator``
+    ("leapfrog" or "rk4") with ``cfl`` = c0 dt/dx in (0, 10] bounds the phase speed of the scheme
+    marched by that integrator at that CFL number and keeps it stable there (needs
+    ``criterion="phase"``); ``accumulated=True`` bounds instead the phase error accumulated over a
+    fixed distance (the planner's error model). ``cfl`` is required with ``integrator``, and
+    ``cfl``/``accumulated`` are refused without it, with the command line's messages
+    (ValueError). The file's objective then names the integrator and cfl, and its achieved
+    values include cfl_limit."""
     core = _need_core()
     if not hasattr(core, "design"):
         raise ImportError("this build of sphdrp._core has no kernel design (sphdrp::design)")
     raw = core.design(dim=dim, lattice=lattice, radius=radius, q=q, directions=directions,
                       objective=objective, eta=eta, criterion=criterion, tol=tol, form=form,
                       robust_q=robust_q, no_consistency=no_consistency, nonneg=nonneg,
-                      max_symbol_norm=max_symbol_norm, algorithm=algorithm, starts=starts,
+                      max_symbol_norm=max_symbol_norm, integrator=integrator, cfl=cfl,
+                      accumulated=accumulated, algorithm=algorithm, starts=starts,
                       seed=seed, max_evaluations=max_evaluations, name=name, progress=progress)
     import json as _json
     result = {"file": _json.loads(raw["json"]), "json": raw["json"], "kernel": raw["kernel"],

@@ -187,6 +187,11 @@ struct DesignArgs {
   std::string objective = "kstar", eta = "sweep", criterion = "abs", form = "acoustic", algorithm = "slsqp";
   double tol = 0.005;
   bool no_consistency = false, nonneg = false, progress = false;
+  /// --integrator, --cfl, --accumulated: a fully discrete design (empty integrator = not given,
+  /// as `--integrator ""` on the command line).
+  std::optional<std::string> integrator;
+  std::optional<double> cfl;
+  bool accumulated = false;
   long long starts = 4, max_evaluations = 3000;
   unsigned long long seed = 1;
 };
@@ -246,6 +251,16 @@ py::dict run_design(const DesignArgs& a) {
   r.consistency = !a.no_consistency;
   r.nonneg = a.nonneg;
   r.max_symbol_norm = a.max_symbol_norm;
+  if (a.integrator && !a.integrator->empty()) {
+    r.integrator = sphdrp::parse_integrator(*a.integrator);
+    if (!a.cfl) throw std::invalid_argument("--cfl: required with --integrator (c0 dt/dx, in (0, 10])");
+    r.cfl = *a.cfl;
+    r.accumulated = a.accumulated;
+  } else if (a.accumulated) {
+    throw std::invalid_argument("--accumulated: only with --integrator (a fully discrete design)");
+  } else if (a.cfl) {
+    throw std::invalid_argument("--cfl: only with --integrator (a fully discrete design)");
+  }
   r.algorithm = ds::parse_algorithm(a.algorithm);
   r.starts = static_cast<int>(a.starts);
   r.seed = a.seed;
@@ -272,7 +287,7 @@ py::dict run_design(const DesignArgs& a) {
 #ifdef SPHDRP_HAVE_ACOUSTICS
 /// Options of `sphdrp duct` (apps/sphdrp/cmd_duct.cpp); std::nullopt = not given.
 struct DuctArgs {
-  std::optional<std::string> config, kernel, integrator, op;
+  std::optional<std::string> config, kernel, integrator, op, precision;
   std::optional<double> q, dx, dt, length, height, pml_alpha, t_end, rho0, c0;
   std::optional<long long> pml_layers, pml_order, threads;
   std::optional<std::vector<std::string>> probe;
@@ -321,6 +336,7 @@ py::dict run_duct(const DuctArgs& a) {
   }
   if (a.t_end) c.t_end = *a.t_end;
   if (a.op) c.op = ac::parse_operator_kind(*a.op);
+  if (a.precision) c.precision = ac::parse_precision(*a.precision);
   if (a.threads) c.threads = static_cast<unsigned>(*a.threads);
   if (a.allow_unstable) c.allow_unstable = true;
   if (a.rho0) c.rho0 = *a.rho0;
@@ -619,15 +635,17 @@ PYBIND11_MODULE(_core, m) {
       [](std::optional<long long> dim, const std::optional<std::string>& lattice, double radius, std::optional<double> q,
          std::optional<long long> directions, const std::string& objective, const py::object& eta,
          const std::string& criterion, double tol, const std::string& form, std::optional<double> robust_q,
-         bool no_consistency, bool nonneg, std::optional<double> max_symbol_norm, const std::string& algorithm,
-         long long starts, unsigned long long seed, long long max_evaluations, const std::optional<std::string>& name,
-         bool progress) {
+         bool no_consistency, bool nonneg, std::optional<double> max_symbol_norm,
+         const std::optional<std::string>& integrator, std::optional<double> cfl, bool accumulated,
+         const std::string& algorithm, long long starts, unsigned long long seed, long long max_evaluations,
+         const std::optional<std::string>& name, bool progress) {
         DesignArgs a;
         a.dim = dim; a.lattice = lattice; a.radius = radius; a.q = q; a.directions = directions;
         a.objective = objective;
         a.eta = py::isinstance<py::str>(eta) ? eta.cast<std::string>() : cli::num(eta.cast<double>());
         a.criterion = criterion; a.tol = tol; a.form = form; a.robust_q = robust_q;
         a.no_consistency = no_consistency; a.nonneg = nonneg; a.max_symbol_norm = max_symbol_norm;
+        a.integrator = integrator; a.cfl = cfl; a.accumulated = accumulated;
         a.algorithm = algorithm; a.starts = starts; a.seed = seed; a.max_evaluations = max_evaluations;
         a.name = name; a.progress = progress;
         return run_design(a);
@@ -636,10 +654,13 @@ PYBIND11_MODULE(_core, m) {
       py::arg("q") = py::none(), py::arg("directions") = py::none(), py::arg("objective") = "kstar",
       py::arg("eta") = "sweep", py::arg("criterion") = "abs", py::arg("tol") = 0.005, py::arg("form") = "acoustic",
       py::arg("robust_q") = py::none(), py::arg("no_consistency") = false, py::arg("nonneg") = false,
-      py::arg("max_symbol_norm") = py::none(), py::arg("algorithm") = "slsqp", py::arg("starts") = 4,
+      py::arg("max_symbol_norm") = py::none(), py::arg("integrator") = py::none(), py::arg("cfl") = py::none(),
+      py::arg("accumulated") = false, py::arg("algorithm") = "slsqp", py::arg("starts") = 4,
       py::arg("seed") = 1ULL, py::arg("max_evaluations") = 3000, py::arg("name") = py::none(),
       py::arg("progress") = false,
-      "`sphdrp design`: a DRP-style kernel optimised with NLopt. Returns the kernel file's JSON text and the Kernel.");
+      "`sphdrp design`: a DRP-style kernel optimised with NLopt. Returns the kernel file's JSON text and the Kernel. "
+      "integrator ('leapfrog' | 'rk4') with cfl (c0 dt/dx) makes it a fully discrete design (--integrator, --cfl; "
+      "criterion='phase'), accumulated=True bounds the accumulated phase error (--accumulated).");
 #endif
 
 #ifdef SPHDRP_HAVE_ACOUSTICS
@@ -651,12 +672,14 @@ PYBIND11_MODULE(_core, m) {
          std::optional<double> length, std::optional<double> height, std::optional<long long> pml_layers,
          std::optional<double> pml_alpha, std::optional<long long> pml_order,
          const std::optional<std::vector<std::string>>& probe, std::optional<double> t_end,
-         const std::optional<std::string>& op, std::optional<long long> threads, bool allow_unstable,
-         std::optional<double> rho0, std::optional<double> c0, bool pml_reference) {
+         const std::optional<std::string>& op, const std::optional<std::string>& precision,
+         std::optional<long long> threads, bool allow_unstable, std::optional<double> rho0, std::optional<double> c0,
+         bool pml_reference) {
         DuctArgs a;
         a.config = config; a.kernel = kernel; a.q = q; a.dx = dx; a.dt = dt; a.integrator = integrator;
         a.length = length; a.height = height; a.pml_layers = pml_layers; a.pml_alpha = pml_alpha;
-        a.pml_order = pml_order; a.probe = probe; a.t_end = t_end; a.op = op; a.threads = threads;
+        a.pml_order = pml_order; a.probe = probe; a.t_end = t_end; a.op = op; a.precision = precision;
+        a.threads = threads;
         a.allow_unstable = allow_unstable; a.rho0 = rho0; a.c0 = c0; a.pml_reference = pml_reference;
         return run_duct(a);
       },
@@ -664,11 +687,13 @@ PYBIND11_MODULE(_core, m) {
       py::arg("dx") = py::none(), py::arg("dt") = py::none(), py::arg("integrator") = py::none(),
       py::arg("length") = py::none(), py::arg("height") = py::none(), py::arg("pml_layers") = py::none(),
       py::arg("pml_alpha") = py::none(), py::arg("pml_order") = py::none(), py::arg("probe") = py::none(),
-      py::arg("t_end") = py::none(), py::arg("operator") = py::none(), py::arg("threads") = py::none(),
+      py::arg("t_end") = py::none(), py::arg("operator") = py::none(), py::arg("precision") = py::none(),
+      py::arg("threads") = py::none(),
       py::arg("allow_unstable") = false, py::arg("rho0") = py::none(), py::arg("c0") = py::none(),
       py::arg("pml_reference") = false,
       "`sphdrp duct`: the 2D duct run (Section 5, Figure 6). Returns the texts of summary.json, probe_<i>.csv "
-      "and dispersion_measured.csv (sphdrp.duct parses them).");
+      "and dispersion_measured.csv (sphdrp.duct parses them). precision ('double' | 'single') is --precision: "
+      "the scalar type of the fields, weights and time stepping (single needs operator='assembled').");
 #endif
 
   // ---- the Kernel value type ------------------------------------------------------------------

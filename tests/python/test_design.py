@@ -82,3 +82,41 @@ def test_design_figure(design, tmp_path):
     design(dim=1, radius=3.1, objective="tam-webb", eta=1.5, name="wide", out=str(d / "b.json"))
     paths = figures.make_fig_design(d, tmp_path / "fig_design")
     assert png_ok(paths[0])
+
+
+# A fully discrete design (--integrator --cfl): the leapfrog scheme's phase speed at C = 1.2.
+FULLY_DISCRETE = dict(dim=1, radius=3.1, criterion="phase", tol=1e-3, integrator="leapfrog", cfl=1.2)
+FULLY_DISCRETE_ARGS = ["--dim", "1", "--radius", "3.1", "--criterion", "phase", "--tol", "1e-3",
+                       "--integrator", "leapfrog", "--cfl", "1.2"]
+
+
+def test_fully_discrete_design_equals_cli(design, cli, tmp_path):
+    out = tmp_path / "fd.json"
+    run_cli(cli, "design", *FULLY_DISCRETE_ARGS, "--out", str(out), "--quiet")
+    r = design(**FULLY_DISCRETE)
+    f = r["file"]
+    assert f["objective"]["integrator"] == "leapfrog"
+    assert f["objective"]["cfl"] == 1.2
+    assert f["objective"]["accumulated"] is False
+    assert f["achieved"]["cfl_limit"] > 1.2  # stable at its design CFL number
+    assert _comparable(json.loads(out.read_text())) == _comparable(f)
+
+
+@pytest.mark.parametrize("args,kw", [
+    (["--integrator", "leapfrog"], dict(integrator="leapfrog")),
+    (["--cfl", "1.2"], dict(cfl=1.2)),
+    (["--accumulated"], dict(accumulated=True)),
+    (["--accumulated", "--cfl", "1.2"], dict(accumulated=True, cfl=1.2)),
+    (["--integrator", "euler", "--cfl", "1"], dict(integrator="euler", cfl=1)),
+    (["--integrator", "rk4", "--cfl", "1"], dict(integrator="rk4", cfl=1)),  # criterion abs
+    (["--integrator", "leapfrog", "--cfl", "11", "--criterion", "phase"],
+     dict(integrator="leapfrog", cfl=11, criterion="phase")),
+    (["--integrator", "leapfrog", "--cfl", "0", "--criterion", "phase"],
+     dict(integrator="leapfrog", cfl=0, criterion="phase")),
+    (["--integrator", "leapfrog", "--cfl", "1", "--criterion", "phase", "--dim", "3"],
+     dict(integrator="leapfrog", cfl=1, criterion="phase", dim=3)),
+    (["--integrator", "leapfrog", "--cfl", "1", "--criterion", "phase", "--robust-q", "0.1"],
+     dict(integrator="leapfrog", cfl=1, criterion="phase", robust_q=0.1)),
+])
+def test_fully_discrete_errors_match_cli(design, cli, tmp_path, args, kw):
+    test_design_errors_match_cli(design, cli, tmp_path, args, kw)

@@ -94,3 +94,35 @@ def test_figure6_from_real_runs(duct, tmp_path):
     errs = {r["q"]: r["rel_l2_error"] for r in runs}
     assert set(errs) == {1.02, 2.02}
     assert errs[1.02] < errs[2.02]  # the paper's Figure 6 ordering, on a small duct
+
+
+def test_duct_single_precision(duct, cli, tmp_path):
+    # --precision single: fields, weights and stepping in float; the same tiny duct as above.
+    kw = dict(length=1.2, height=0.18, q=2.02, probe=[(0.6, 0.09), (0.9, 0.09)])
+    s = duct(**kw, precision="single")
+    d = duct(**kw, precision="double")
+    assert s["summary"]["precision"] == "single"
+    assert d["summary"]["precision"] == "double"
+    assert duct(**kw)["summary"]["precision"] == "double"  # the default
+    for ps, pd in zip(s["probes"], d["probes"], strict=True):
+        np.testing.assert_array_equal(ps["t"], pd["t"])
+        np.testing.assert_array_equal(ps["p_exact"], pd["p_exact"])  # the exact solution stays double
+        assert not np.array_equal(ps["p"], pd["p"])  # it did run in float
+        assert np.max(np.abs(ps["p"] - pd["p"])) <= 1e-5 * np.max(np.abs(pd["p"]))
+    # and the binding's single run is the command line's
+    out = tmp_path / "cli"
+    run_cli(cli, "duct", *SMALL, "--q", "2.02", "--probe", "0.6,0.09", "--probe", "0.9,0.09",
+            "--precision", "single", "--out", str(out), "--quiet")
+    assert _no_timing(json.loads((out / "summary.json").read_text())) == _no_timing(s["summary"])
+    for i in range(2):
+        t = io.read_csv(out / f"probe_{i}.csv")
+        np.testing.assert_array_equal(t["p"], s["probes"][i]["p"])
+
+
+@pytest.mark.parametrize("args,kw", [
+    (["--precision", "quad"], dict(precision="quad")),
+    (["--precision", "Single"], dict(precision="Single")),
+    (["--precision", "single", "--operator", "naive"], dict(precision="single", operator="naive")),
+])
+def test_duct_precision_errors_match_cli(duct, cli, tmp_path, args, kw):
+    test_duct_errors_match_cli(duct, cli, tmp_path, args, kw)
