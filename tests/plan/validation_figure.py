@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Error against wall time on the duct for the cubic spline, quintic spline, Wendland C2 and a
-designed kernel across several dx (issue 6, item 4): for each kernel, `sphdrp plan --kernels K
+designed kernels across several dx (issue 6, item 4): the semi-discrete design
+tests/plan/data/designed_phase3e-4_R3.1.json and the fully discrete data/kernels/drp_square_leapfrog.json: for each kernel, `sphdrp plan --kernels K
 --validate N` picks N settings along that kernel's own Pareto front, runs each on the duct and
 records predicted and measured phase error and wall time. Writes <out>/plan_validation.json,
 <out>/plan_validation.csv and <out>/plan_error_vs_wall.png.
@@ -21,8 +22,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DESIGNED = os.path.join(HERE, "data", "designed_phase3e-4_R3.1.json")
+LEAPFROG = os.path.join(HERE, "..", "..", "data", "kernels", "drp_square_leapfrog.json")
 PROBLEM = ["--fmax", "1000", "--c0", "340", "--distance", "17", "--max-phase-error", "0.1"]
-KERNELS = ["cubic", "quintic", "wendland_c2", DESIGNED]
+KERNELS = ["cubic", "quintic", "wendland_c2", DESIGNED, os.path.normpath(LEAPFROG)]
 
 
 def main():
@@ -63,6 +65,7 @@ def main():
     ax.set_title("What accuracy costs: 2D duct, 17 m, f_max 1 kHz")
     ax.legend(fontsize=8)
     fig.tight_layout()
+    ax.set_xscale("log")
     fig.savefig(os.path.join(out, "plan_error_vs_wall.png"), dpi=130)
     print(os.path.join(out, "plan_error_vs_wall.png"))
 
