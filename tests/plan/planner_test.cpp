@@ -10,31 +10,17 @@
 
 #include <gtest/gtest.h>
 
+#include "plan_test_support.hpp"
+
 #include "sphdrp/dispersion/stencil.hpp"
 
 namespace sphdrp::plan {
 namespace {
 
+using test::message_of;
+using test::duct_problem;
+
 constexpr double pi = std::numbers::pi;
-
-std::string message_of(const auto& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no std::invalid_argument)";
-}
-
-Problem duct_problem(double e = 0.1) {
-  Problem p;
-  p.fmax = 1000.0;
-  p.c0 = 340.0;
-  p.distance = 50 * p.c0 / p.fmax; // 50 wavelengths
-  p.max_phase_error = e;
-  p.width = 0.3;
-  return p;
-}
 
 KernelChoice choice(const char* name, Correction c, std::vector<double> qs) {
   return {name, builtin_kernel(name), c, true, std::move(qs)};

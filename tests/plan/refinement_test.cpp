@@ -9,20 +9,14 @@
 
 #include <gtest/gtest.h>
 
+#include "plan_test_support.hpp"
+
 #include "sphdrp/plan/planner.hpp"
 
 namespace sphdrp::plan {
 namespace {
 
-Problem duct_problem() {
-  Problem p;
-  p.fmax = 1000.0;
-  p.c0 = 340.0;
-  p.distance = 17.0; // 50 wavelengths
-  p.max_phase_error = 0.1;
-  p.width = 0.3;
-  return p;
-}
+using test::duct_problem;
 
 std::vector<double> grid(double lo, double hi, double step) {
   std::vector<double> v;

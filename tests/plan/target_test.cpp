@@ -11,21 +11,15 @@
 
 #include <gtest/gtest.h>
 
+#include "plan_test_support.hpp"
+
 #include "sphdrp/plan/planner.hpp"
 #include "sphdrp/plan/validation.hpp"
 
 namespace sphdrp::plan {
 namespace {
 
-Problem duct_problem() {
-  Problem p;
-  p.fmax = 1000.0;
-  p.c0 = 340.0;
-  p.distance = 17.0; // 50 wavelengths
-  p.max_phase_error = 0.1;
-  p.width = 0.3;
-  return p;
-}
+using test::duct_problem;
 
 std::string shipped() {
   return (std::filesystem::path(SPHDRP_SOURCE_DIR) / "data" / "kernels" / "drp_square_leapfrog.json").string();

@@ -12,22 +12,17 @@
 
 #include <gtest/gtest.h>
 
+#include "plan_test_support.hpp"
+
 #include "sphdrp/acoustics/duct_solver.hpp"
 #include "sphdrp/dispersion/fully_discrete.hpp"
 
 namespace sphdrp::plan {
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using test::message_of;
 
-std::string message_of(const auto& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no std::invalid_argument)";
-}
+constexpr double pi = std::numbers::pi;
 
 std::vector<double> band(double fmax, int n = 48) {
   std::vector<double> omega;

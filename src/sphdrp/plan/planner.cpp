@@ -59,6 +59,18 @@ struct Combo {
 
 int dim_of(LatticeKind k) { return Lattice(k).dim(); }
 
+// Runs `work` (which takes its items from a shared counter) on min(threads, items) threads, the
+// caller's included; threads = 0: the hardware's.
+template <class Work>
+void run_on_threads(unsigned threads, std::size_t items, Work& work) {
+  unsigned nt = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+  nt = std::min<unsigned>(nt, static_cast<unsigned>(std::max<std::size_t>(1, items)));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < nt; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
+
 long count_along(double extent, double dx) { return std::max(1L, std::lround(extent / dx)); }
 
 // Rows of particles across the width (2D and 3D), as the duct scene lays them out.
@@ -365,12 +377,7 @@ void refine(PlanResult& res, const Problem& pr, const PlanOptions& opt, const st
       found[k] = best;
     }
   };
-  unsigned nt = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
-  nt = std::min<unsigned>(nt, static_cast<unsigned>(std::max<std::size_t>(1, starts.size())));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < nt; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  run_on_threads(opt.threads, starts.size(), work);
   for (std::size_t k = 0; k < starts.size(); ++k) {
     res.refinement_trials += trials[k];
     if (!found[k]) continue;
@@ -429,12 +436,7 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
       }
     }
   };
-  unsigned nt = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
-  nt = std::min<unsigned>(nt, static_cast<unsigned>(std::max<std::size_t>(1, ops.size())));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < nt; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  run_on_threads(opt.threads, ops.size(), work);
 
   PlanResult res;
   res.problem = pr;

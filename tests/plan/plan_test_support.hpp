@@ -1,0 +1,31 @@
+#pragma once
+// The 2D duct problem, shared by the plan tests: f_max 1 kHz, c0 340 m/s, 50 wavelengths
+// (17 m), a 0.3 m duct, E = 0.1 rad unless given.
+#include <stdexcept>
+#include <string>
+
+#include "sphdrp/plan/planner.hpp"
+
+namespace sphdrp::plan::test {
+
+inline Problem duct_problem(double e = 0.1) {
+  Problem p;
+  p.fmax = 1000.0;
+  p.c0 = 340.0;
+  p.distance = 50 * p.c0 / p.fmax; // 50 wavelengths = 17 m
+  p.max_phase_error = e;
+  p.width = 0.3;
+  return p;
+}
+
+/// The message of the std::invalid_argument that f() throws, or "(no std::invalid_argument)".
+inline std::string message_of(const auto& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no std::invalid_argument)";
+}
+
+} // namespace sphdrp::plan::test
