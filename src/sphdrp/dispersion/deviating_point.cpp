@@ -1,5 +1,7 @@
 #include "sphdrp/dispersion/deviating_point.hpp"
 
+#include "sphdrp/dispersion/direction_search.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -323,21 +325,10 @@ DirectionalMinimum deviating_point_all_directions(const GradientOperator& op, co
     consider(0.0, 0.0);
     return best;
   }
-  if (lattice.dim() == 2) {
-    const double sector = lattice.symmetry_sector_deg();
-    const int n = static_cast<int>(std::lround(sector / 0.5));
-    for (int i = 0; i <= n; ++i) consider(sector * i / n, 0.0);
-    // Golden-section refinement in the two sample intervals around the best sample.
-    double lo = std::max(0.0, best.theta_deg - sector / n), hi = std::min(sector, best.theta_deg + sector / n);
-    const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-    double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-    double fa = consider(a, 0.0), fb = consider(b, 0.0);
-    for (int it = 0; it < 40 && hi - lo > 1e-6; ++it) {
-      if (fa < fb) { hi = b; b = a; fb = fa; a = hi - g * (hi - lo); fa = consider(a, 0.0); }
-      else { lo = a; a = b; fa = fb; b = lo + g * (hi - lo); fb = consider(b, 0.0); }
-    }
-    return best;
-  }
+  if (lattice.dim() == 2)
+    return detail::minimum_over_sector(lattice.symmetry_sector_deg(), [&](double th) {
+      return deviating_point(op, direction_vector(th), form, s);
+    });
   // 3D cubic: fundamental domain x >= y >= z >= 0: azimuth in [0, 45], elevation in
   // [0, atan(sin(azimuth))], 1-degree grid.
   for (int i = 0; i <= 45; ++i) {

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "sphdrp/dispersion/direction_search.hpp"
+
 namespace sphdrp {
 namespace {
 
@@ -135,38 +137,13 @@ DeviatingPoint fully_discrete_deviating_point(const ModifiedWavenumber& mw, Inte
 
 namespace {
 
-// Minimum over the directions of a 1D or 2D lattice of f(theta) (0.5-degree samples of the
-// symmetry sector, then golden-section refinement around the smallest).
+// Minimum over the directions of a 1D or 2D lattice of f(theta) (direction_search.hpp).
 template <class F>
 DirectionalMinimum minimum_over_directions(const Lattice& lattice, F&& f) {
   if (lattice.dim() == 3)
     throw std::invalid_argument("--lattice: the fully discrete measures over directions are for 1D and 2D lattices");
-  DirectionalMinimum best;
-  best.point.kstar_dx = std::numeric_limits<double>::infinity();
-  auto consider = [&](double th) {
-    const DeviatingPoint p = f(th);
-    if (p.kstar_dx < best.point.kstar_dx) best = {p, th, 0.0};
-    return p.kstar_dx;
-  };
-  if (lattice.dim() == 1) {
-    consider(0.0);
-    return best;
-  }
-  const double sector = lattice.symmetry_sector_deg();
-  const int n = static_cast<int>(std::lround(sector / 0.5));
-  for (int i = 0; i <= n; ++i) consider(sector * i / n);
-  double lo = std::max(0.0, best.theta_deg - sector / n), hi = std::min(sector, best.theta_deg + sector / n);
-  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-  double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-  double fa = consider(a), fb = consider(b);
-  for (int it = 0; it < 40 && hi - lo > 1e-6; ++it) {
-    if (fa < fb) {
-      hi = b; b = a; fb = fa; a = hi - g * (hi - lo); fa = consider(a);
-    } else {
-      lo = a; a = b; fa = fb; b = lo + g * (hi - lo); fb = consider(b);
-    }
-  }
-  return best;
+  if (lattice.dim() == 1) return {f(0.0), 0.0, 0.0};
+  return detail::minimum_over_sector(lattice.symmetry_sector_deg(), f);
 }
 
 } // namespace
