@@ -2,6 +2,7 @@
 sphdrp_add_test(sphdrp_planner_test SOURCES planner_test.cpp LIBS sphdrp::plan)
 sphdrp_add_test(sphdrp_plan_refinement_test SOURCES refinement_test.cpp LIBS sphdrp::plan)
 sphdrp_add_test(sphdrp_plan_target_test SOURCES target_test.cpp LIBS sphdrp::plan sphdrp::acoustics)
+sphdrp_add_test(sphdrp_scene_neighbours_test SOURCES scene_neighbours_test.cpp LIBS sphdrp::plan sphdrp::acoustics)
 # The duct validation's phase measurement (engineer "validation").
 sphdrp_add_test(sphdrp_validation_test SOURCES validation_test.cpp LIBS sphdrp::plan sphdrp::acoustics)
 # Stability at the extremes on the duct solver (uses the designed kernel in tests/plan/data).
