@@ -14,6 +14,7 @@
 #include "common/test_support.hpp"
 #include "sphdrp/design/design.hpp"
 #include "sphdrp/dispersion/fully_discrete.hpp"
+#include "sphdrp/dispersion/gradient_operator.hpp"
 #include "sphdrp/kernels/kernel_file.hpp"
 
 namespace sphdrp {
@@ -101,6 +102,27 @@ TEST(FullyDiscreteDesign, BeatsTheSemiDiscreteDesignInsideTheScheme) {
   double m = 0.0;
   for (std::size_t j = 0; j < fds.a.size(); ++j) m += 2.0 * static_cast<double>(j + 1) * fds.a[j];
   EXPECT_NEAR(m, 1.0, 1e-12);
+}
+
+TEST(FullyDiscreteDesign, Rk4DesignBeatsTheSemiDiscreteDesignInsideTheRk4Scheme) {
+  // RK4's phase lags (theta < nu), the opposite of the leapfrog: the design must lead instead.
+  const double C = 1.5, tol = 1e-3;
+  design::DesignRequest r = line_request(C, false);
+  r.integrator = Integrator::rk4;
+  const auto fd = design::design_kernel(r);
+  design::DesignRequest semi = r;
+  semi.integrator.reset();
+  const auto sd = design::design_kernel(semi);
+  const Lattice line(LatticeKind::line);
+  auto scheme_kstar = [&](const Kernel& k) {
+    const ModifiedWavenumber mw(sph_gradient(k, *k.design_q(), line), {1, 0, 0}, SymbolForm::directional);
+    return fully_discrete_deviating_point(mw, Integrator::rk4, C, tol).kstar_dx;
+  };
+  const double k_fd = scheme_kstar(fd.kernel), k_sd = scheme_kstar(sd.kernel);
+  EXPECT_NEAR(fd.file.achieved.kstar_dx, k_fd, 2e-5);
+  EXPECT_GT(k_fd, k_sd + 0.05) << "fully discrete " << k_fd << ", semi-discrete " << k_sd; // 1.063 measured
+  ASSERT_TRUE(fd.file.achieved.cfl_limit.has_value());
+  EXPECT_LT(C, *fd.file.achieved.cfl_limit);
 }
 
 TEST(FullyDiscreteDesign, AccumulatedCriterionReachesFurtherForAPropagationProblem) {
