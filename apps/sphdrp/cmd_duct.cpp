@@ -94,6 +94,11 @@ void run_duct(DuctOptions& o) {
   auto say = [&](const std::string& line) {
     if (!c.quiet) std::fputs((line + "\n").c_str(), stderr);
   };
+  if (const double alias = c.source_spectrum_at_nyquist(); alias >= 1e-4)
+    say(fmt::format("duct: warning: the pulse's spectrum at the step's Nyquist frequency 1/(2 dt) = {:.4g} Hz is {:.2g} "
+                    "of its peak: the inflow zone, sampled at the steps, aliases it into the band (lower the config's "
+                    "bandwidth, or --dt)",
+                    0.5 / c.dt, alias));
   const auto t_setup = std::chrono::steady_clock::now();
   ac::DuctSolver solver(c);
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();

@@ -113,3 +113,21 @@ TEST(DuctConfig, TomlErrorsNameTheKey) {
   EXPECT_EQ(unknown.find('\n'), std::string::npos);
   EXPECT_EQ(malformed.find('\n'), std::string::npos);
 }
+
+namespace sphdrp::acoustics {
+namespace {
+
+TEST(DuctConfig, SourceSpectrumAtTheStepsNyquistFrequency) {
+  // exp(-(pi/dt)^2 / (4 B^2)): Table 1 (dt 4.4e-5 s, B 1000 /s) has nothing there (e^-1274).
+  DuctConfig c;
+  EXPECT_EQ(c.source_spectrum_at_nyquist(), 0.0);
+  // The leapfrog kernel's planned step (dt 3.9e-4 s) with B = pi f_max at 1 kHz: e^-1.64 = 0.19.
+  c.dt = 3.9e-4;
+  c.bandwidth = 3141.592653589793;
+  const double w = 3.141592653589793 / c.dt;
+  EXPECT_NEAR(c.source_spectrum_at_nyquist(), std::exp(-w * w / (4 * c.bandwidth * c.bandwidth)), 1e-15);
+  EXPECT_NEAR(c.source_spectrum_at_nyquist(), 0.19327, 1e-5);
+}
+
+} // namespace
+} // namespace sphdrp::acoustics

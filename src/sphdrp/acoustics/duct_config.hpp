@@ -11,6 +11,7 @@
 // exp(-20.25) = 1.6e-9 of A everywhere in the duct (x >= 0), so the pulse starts from rest.
 
 #include <filesystem>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -86,6 +87,14 @@ struct DuctConfig {
   YBoundary y_boundary = YBoundary::walls;
 
   [[nodiscard]] double source_delay() const { return t0.value_or(4.5 / bandwidth); }
+  /// The pulse's spectrum exp(-omega^2 / 4 B^2) at the step's Nyquist frequency omega = pi/dt,
+  /// relative to its peak. The inflow zone imposes the pulse at the step times, so what lies
+  /// above pi/dt folds back below it: at 1e-4 or more the imposed signal is visibly aliased
+  /// (the CLI warns; summary.json "source_spectrum_at_nyquist"). Table 1: e^-1274.
+  [[nodiscard]] double source_spectrum_at_nyquist() const {
+    const double w = 3.14159265358979323846 / dt;
+    return std::exp(-w * w / (4.0 * bandwidth * bandwidth));
+  }
   /// The probes actually used (the default centre probe when none is given).
   [[nodiscard]] std::vector<ProbePosition> effective_probes() const;
   /// End time actually used.

@@ -175,6 +175,7 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
                 {"inflow_edge_m", s.inflow_edge()}};
   j["particles"] = s.size();
   j["precision"] = to_string(c.precision);
+  j["source_spectrum_at_nyquist"] = c.source_spectrum_at_nyquist();
   j["complete"] = run.complete;
   j["stopped_reason"] = run.complete ? json(nullptr) : json(run.stopped_reason);
   j["steps_completed"] = run.steps;
