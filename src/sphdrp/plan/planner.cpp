@@ -283,11 +283,13 @@ void refine(PlanResult& res, const Problem& pr, const PlanOptions& opt, const st
   std::vector<Start> starts;
   for (std::size_t i = 0; i < ops.size(); ++i)
     for (const Combo& cb : combos[i]) {
-      const auto bx = cheapest_x(*ops[i].mw, cb.integrator, cb.cfl, x, cb.error, opt.kdx_min, pr.max_phase_error, dk,
-                                 opt.samples);
-      if (!bx) continue;
+      // Ranked by the grid's own largest X meeting E (the search refines X at every trial).
+      std::optional<std::size_t> jbest;
+      for (std::size_t j = 0; j < x.size(); ++j)
+        if (x[j] >= opt.kdx_min * (1 - 1e-12) && cb.error[j] <= pr.max_phase_error) jbest = j;
+      if (!jbest) continue;
       const Setting s = make_setting(ops[i].choice, ops[i].q, cb.integrator, cb.cfl, cb.fraction, cb.limit,
-                                     ops[i].scene, ops[i].slope, bx->first, bx->second);
+                                     ops[i].scene, ops[i].slope, x[*jbest], cb.error[*jbest]);
       starts.push_back({ops[i].choice, cb.integrator, ops[i].q, cb.fraction, s.predicted_wall_s});
     }
   // The three cheapest grid settings of every (kernel choice, integrator) start a search each:
