@@ -33,9 +33,9 @@ constexpr double pi = 3.14159265358979323846;
 // must hold between them too.
 constexpr double criterion_margin = 0.03;
 constexpr double robust_criterion_margin = 0.15;
-constexpr int criterion_samples = 120;
+constexpr int criterion_samples = 120; // u_i = i / n, i = 1..n, per direction and q sample
 // A fully discrete design keeps C <= stability_margin C_max on the sampled Brillouin zone.
-constexpr double stability_margin = 0.98; // u_i = i / n, i = 1..n, per direction and q sample
+constexpr double stability_margin = 0.98;
 
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
