@@ -14,8 +14,8 @@ from conftest import REPO
 NOTEBOOKS = sorted((REPO / "notebooks").glob("*.ipynb"))
 
 
-def test_the_three_notebooks_exist():
-    assert {p.stem for p in NOTEBOOKS} >= {"dispersion", "design", "duct"}
+def test_the_four_notebooks_exist():
+    assert {p.stem for p in NOTEBOOKS} >= {"dispersion", "design", "duct", "planning"}
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
