@@ -40,9 +40,14 @@ void validate_on_duct(const PlanRequest& req, const plan::PlanResult& r, const p
     return s.correction == Correction::none && s.predicted_wall_s <= req.validate_max_wall &&
            s.predicted_error >= e / 4 && s.predicted_error <= 2.5;
   };
+  // The recommendation and the best built-in setting sit on the front too: they are run once,
+  // under their own role, and the front's other points fill the N.
+  auto same = [](const plan::Setting& a, const std::optional<plan::Setting>& b) {
+    return b && a.kernel == b->kernel && a.q == b->q && a.integrator == b->integrator && a.dx == b->dx && a.dt == b->dt;
+  };
   std::vector<const plan::Setting*> pool;
   for (const auto& s : r.front)
-    if (qualifies(s)) pool.push_back(&s);
+    if (qualifies(s) && !same(s, r.recommendation) && !same(s, r.best_builtin)) pool.push_back(&s);
   std::vector<std::pair<std::string, plan::Setting>> chosen;
   const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(req.validate), pool.size());
   for (std::size_t i = 0; i < n; ++i) {

@@ -551,7 +551,21 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
   };
   res.recommendation = cheapest(false);
   res.best_builtin = cheapest(true);
-  if (opt.refine) refine(res, pr, opt, choices, ops, combos, x, make_setting);
+  if (opt.refine) {
+    refine(res, pr, opt, choices, ops, combos, x, make_setting);
+    // The refined settings join the front, which is then Pareto-filtered again: the grid's
+    // points alone would hide the cheapest settings that meet E.
+    for (const auto* s : {&res.recommendation, &res.best_builtin})
+      if (*s) res.front.push_back(**s);
+    std::sort(res.front.begin(), res.front.end(), [](const Setting& a, const Setting& b) {
+      return a.predicted_wall_s != b.predicted_wall_s ? a.predicted_wall_s < b.predicted_wall_s
+                                                      : a.predicted_error < b.predicted_error;
+    });
+    std::vector<Setting> pareto;
+    for (const Setting& f : res.front)
+      if (pareto.empty() || f.predicted_error < pareto.back().predicted_error * (1 - 1e-12)) pareto.push_back(f);
+    res.front = std::move(pareto);
+  }
 
   // Why kernel choices fail: the smallest floor D k_max |s - 1| over their q values.
   for (std::size_t c = 0; c < choices.size(); ++c) {
