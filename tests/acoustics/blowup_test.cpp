@@ -24,6 +24,7 @@
 
 #include "common/temp_files.hpp"
 #include "common/test_support.hpp"
+#include "periodic_box.hpp"
 #include "sphdrp/acoustics/duct_report.hpp"
 #include "sphdrp/acoustics/duct_solver.hpp"
 #include "sphdrp/lattice/lattice.hpp"
@@ -36,37 +37,10 @@ using sphdrp::test::slurp;
 
 namespace {
 
-/// A periodic 1.92 m x 1.92 m box (64 x 64 particles): its discrete wavenumbers (spacing
-/// 2 pi / 64 per dx) come within 0.05 of any point of the Brillouin zone, so the fastest mode
-/// of the symbol (where max |Ghat| is reached) is nearly representable and a dt 1 % above the
-/// limit really is unstable.
 DuctConfig box(sphdrp::Integrator integrator, double dt_factor, long steps) {
-  DuctConfig c;
-  c.length = 1.92;
-  c.height = 1.92;
-  c.x_boundary = XBoundary::periodic;
-  c.y_boundary = YBoundary::periodic;
-  c.pml_layers = 0;
-  c.integrator = integrator;
-  const auto gop = sphdrp::sph_gradient(sphdrp::builtin_kernel(c.kernel), c.q, sphdrp::Lattice(sphdrp::LatticeKind::square));
-  c.dt = stability_report(c, gop).dt_limit * dt_factor;
-  c.t_end = (static_cast<double>(steps) - 0.5) * c.dt;
-  c.allow_unstable = true;
-  c.probes = {{0.96, 0.96}};
-  return c;
+  return test::periodic_box(integrator, dt_factor, steps);
 }
-
-/// Deterministic white noise of amplitude `a` on p (every mode seeded, as round-off would).
-void seed_noise(DuctSolver& s, double a) {
-  const std::size_t n = s.scene().size();
-  std::vector<double> p(n), u(n, 0.0), v(n, 0.0);
-  std::uint64_t x = 0x9E3779B97F4A7C15ULL;
-  for (auto& e : p) {
-    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-    e = a * (static_cast<double>(x >> 11) / 9007199254740992.0 - 0.5);
-  }
-  s.set_state(std::move(p), std::move(u), std::move(v));
-}
+using test::seed_noise;
 
 double max_abs(const std::vector<double>& f) {
   double m = 0.0;

@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include "common/test_support.hpp"
+#include "periodic_box.hpp"
 #include "sphdrp/acoustics/duct_report.hpp"
 #include "sphdrp/acoustics/duct_solver.hpp"
 #include "sphdrp/lattice/lattice.hpp"
@@ -58,34 +59,11 @@ double rel_l2(const std::vector<double>& a, const std::vector<double>& b) {
   return std::sqrt(num / den);
 }
 
-/// The periodic 64 x 64 box of blowup_test.cpp, dt at `factor` of the computed limit.
+/// The periodic 64 x 64 box (periodic_box.hpp), dt at `factor` of the computed limit.
 DuctConfig box(Integrator integrator, double factor, long steps, Precision precision) {
-  DuctConfig c;
-  c.length = 1.92;
-  c.height = 1.92;
-  c.x_boundary = XBoundary::periodic;
-  c.y_boundary = YBoundary::periodic;
-  c.pml_layers = 0;
-  c.integrator = integrator;
-  c.precision = precision;
-  const auto gop = sphdrp::sph_gradient(sphdrp::builtin_kernel(c.kernel), c.q, sphdrp::Lattice(sphdrp::LatticeKind::square));
-  c.dt = stability_report(c, gop).dt_limit * factor;
-  c.t_end = (static_cast<double>(steps) - 0.5) * c.dt;
-  c.allow_unstable = true;
-  c.probes = {{0.96, 0.96}};
-  return c;
+  return test::periodic_box(integrator, factor, steps, precision);
 }
-
-void seed_noise(DuctSolver& s, double a) {
-  const std::size_t n = s.scene().size();
-  std::vector<double> p(n), u(n, 0.0), v(n, 0.0);
-  std::uint64_t x = 0x9E3779B97F4A7C15ULL;
-  for (auto& e : p) {
-    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-    e = a * (static_cast<double>(x >> 11) / 9007199254740992.0 - 0.5);
-  }
-  s.set_state(std::move(p), std::move(u), std::move(v));
-}
+using test::seed_noise;
 
 } // namespace
 
