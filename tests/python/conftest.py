@@ -99,6 +99,24 @@ def run_cli(cli: str, *args: str, check: bool = True) -> subprocess.CompletedPro
     return p
 
 
+def assert_same_as_cli(a, b, path="") -> None:
+    """Exact equality of a CLI JSON value and a binding value (numbers with ==, keys in order)."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict), path
+        assert list(a) == [k for k in b if k in a], f"{path}: key order/set {list(a)} vs {list(b)}"
+        for k in a:
+            assert_same_as_cli(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, list):
+        b = list(b)
+        assert len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            assert_same_as_cli(x, y, f"{path}[{i}]")
+    elif isinstance(a, bool) or a is None or isinstance(a, str):
+        assert a == b and type(a) is type(b), f"{path}: CLI {a!r} != bindings {b!r}"
+    else:
+        assert float(a) == float(b), f"{path}: CLI {a!r} != bindings {b!r}"
+
+
 def run_script(name: str, *args: str, timeout: float = 300) -> subprocess.CompletedProcess:
     return subprocess.run([PY, str(SCRIPTS / name), *args], capture_output=True, text=True,
                           timeout=timeout, env=os.environ.copy())

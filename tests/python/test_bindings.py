@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from conftest import PY, run_cli
+from conftest import assert_same_as_cli as _same
 
 from sphdrp import io as sio
 
@@ -30,24 +31,6 @@ def _strip(doc: dict) -> dict:
 
 def _cli_json(cli, *args):
     return json.loads(run_cli(cli, *args, "--format", "json").stdout)
-
-
-def _same(a, b, path="") -> None:
-    """Exact equality of a CLI JSON value and a binding value (numbers with ==)."""
-    if isinstance(a, dict):
-        assert isinstance(b, dict), path
-        assert list(a) == [k for k in b if k in a], f"{path}: key order/set {list(a)} vs {list(b)}"
-        for k in a:
-            _same(a[k], b[k], f"{path}.{k}")
-    elif isinstance(a, list):
-        b = list(b)
-        assert len(a) == len(b), path
-        for i, (x, y) in enumerate(zip(a, b)):
-            _same(x, y, f"{path}[{i}]")
-    elif isinstance(a, (int, float)) and not isinstance(a, bool):
-        assert float(a) == float(b), f"{path}: CLI {a!r} != bindings {b!r}"
-    else:
-        assert a == b, f"{path}: CLI {a!r} != bindings {b!r}"
 
 
 KSTAR_CASES = [

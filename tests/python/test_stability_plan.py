@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import run_cli
+from conftest import assert_same_as_cli as _same, run_cli
 
 pytestmark = pytest.mark.usefixtures("sp")
 
@@ -39,24 +39,6 @@ def _rows(py: dict, name: str) -> list[dict]:
             row[c] = x
         out.append(row)
     return out
-
-
-def _same(a, b, path="") -> None:
-    """Exact equality of a CLI JSON value and a binding value (numbers with ==, keys in order)."""
-    if isinstance(a, dict):
-        assert isinstance(b, dict), path
-        assert list(a) == [k for k in b if k in a], f"{path}: key order/set {list(a)} vs {list(b)}"
-        for k in a:
-            _same(a[k], b[k], f"{path}.{k}")
-    elif isinstance(a, list):
-        b = list(b)
-        assert len(a) == len(b), path
-        for i, (x, y) in enumerate(zip(a, b)):
-            _same(x, y, f"{path}[{i}]")
-    elif isinstance(a, bool) or a is None or isinstance(a, str):
-        assert a == b and type(a) is type(b), f"{path}: CLI {a!r} != bindings {b!r}"
-    else:
-        assert float(a) == float(b), f"{path}: CLI {a!r} != bindings {b!r}"
 
 
 def _same_document(cli_doc: dict, py: dict) -> None:
