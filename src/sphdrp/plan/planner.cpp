@@ -181,6 +181,39 @@ double predicted_phase_error(const ModifiedWavenumber& mw, Integrator integrator
   return distance_times_kmax * worst / kdx_max;
 }
 
+namespace {
+
+// A setting from its kernel choice, q, integrator, C (its fraction and the limit) and
+// dx with X = k_max dx, and the predicted error `err` at X: dt, particles, steps, neighbours, wall.
+Setting build_setting(const Problem& pr, const KernelChoice& ch, double q, Integrator integ, double cfl, double fraction,
+                      double limit, const SceneNeighbours& scene, double slope, double dx, double X, double err,
+                      const CostModel& cost) {
+  Setting s;
+  s.kernel = ch.label();
+  s.kernel_source = ch.name;
+  s.correction = ch.correction;
+  s.builtin = ch.builtin;
+  s.q = q;
+  s.integrator = integ;
+  s.cfl = cfl;
+  s.cfl_fraction = fraction;
+  s.cfl_limit = limit;
+  s.kdx_max = X;
+  s.dx = dx;
+  s.dt = cfl * s.dx / pr.c0;
+  s.ppw = 2 * pi / X;
+  s.particles = particle_count(pr, s.dx);
+  s.neighbours = scene.at_rows(rows_across(pr, s.dx));
+  s.lattice_neighbours = scene.lattice_count();
+  s.steps = std::ceil(pr.effective_time_span() / s.dt);
+  s.small_k_slope = slope;
+  s.predicted_error = err;
+  s.predicted_wall_s = cost.wall_time(s.particles, s.steps, s.neighbours, integ);
+  return s;
+}
+
+} // namespace
+
 Setting evaluate_setting(const Problem& pr, const KernelChoice& choice, double q, Integrator integrator, double cfl,
                          double dx, const CostModel& cost) {
   pr.validate();
@@ -188,30 +221,12 @@ Setting evaluate_setting(const Problem& pr, const KernelChoice& choice, double q
   const GradientOperator op = with_correction(sph_gradient(choice.kernel, q, lattice), choice.correction);
   const StabilityReport rep = stability_report(op, lattice);
   const ModifiedWavenumber mw(op, pr.direction, SymbolForm::acoustic);
-  Setting s;
-  s.kernel = choice.label();
-  s.kernel_source = choice.name;
-  s.correction = choice.correction;
-  s.builtin = choice.builtin;
-  s.q = q;
-  s.integrator = integrator;
-  s.cfl = cfl;
-  s.cfl_limit = stability_limit_cfl(integrator, rep.symbol.value);
-  s.cfl_fraction = cfl / s.cfl_limit;
-  s.dx = dx;
-  s.dt = cfl * dx / pr.c0;
-  s.kdx_max = pr.k_max() * dx;
-  s.ppw = 2 * pi / s.kdx_max;
-  const SceneNeighbours scene = scene_neighbours(op, pr);
-  s.particles = particle_count(pr, dx);
-  s.neighbours = scene.at_rows(rows_across(pr, dx));
-  s.lattice_neighbours = scene.lattice_count();
-  s.steps = std::ceil(pr.effective_time_span() / s.dt);
-  s.small_k_slope = mw.small_k_slope();
-  s.predicted_error = s.kdx_max <= pi ? predicted_phase_error(mw, integrator, cfl, s.kdx_max, pr.k_max() * pr.distance)
-                                      : std::numeric_limits<double>::infinity();
-  s.predicted_wall_s = cost.wall_time(s.particles, s.steps, s.neighbours, integrator);
-  return s;
+  const double limit = stability_limit_cfl(integrator, rep.symbol.value);
+  const double X = pr.k_max() * dx;
+  const double err = X <= pi ? predicted_phase_error(mw, integrator, cfl, X, pr.k_max() * pr.distance)
+                             : std::numeric_limits<double>::infinity();
+  return build_setting(pr, choice, q, integrator, cfl, cfl / limit, limit, scene_neighbours(op, pr), mw.small_k_slope(),
+                       dx, X, err, cost);
 }
 
 namespace {
@@ -443,33 +458,10 @@ PlanResult make_plan(const Problem& pr, const PlanOptions& opt) {
   PlanResult res;
   res.problem = pr;
   res.cost_provenance = opt.cost.provenance;
-  const double span = pr.effective_time_span();
-  // A setting from its kernel choice, q, integrator, C and k_max dx = X.
   auto make_setting = [&](std::size_t choice, double q, Integrator integ, double cfl, double fraction, double limit,
                           const SceneNeighbours& scene, double slope, double X, double err) {
-    const KernelChoice& ch = choices[choice];
-    Setting s;
-    s.kernel = ch.label();
-    s.kernel_source = ch.name;
-    s.correction = ch.correction;
-    s.builtin = ch.builtin;
-    s.q = q;
-    s.integrator = integ;
-    s.cfl = cfl;
-    s.cfl_fraction = fraction;
-    s.cfl_limit = limit;
-    s.kdx_max = X;
-    s.dx = X / pr.k_max();
-    s.dt = cfl * s.dx / pr.c0;
-    s.ppw = 2 * pi / X;
-    s.particles = particle_count(pr, s.dx);
-    s.neighbours = scene.at_rows(rows_across(pr, s.dx));
-    s.lattice_neighbours = scene.lattice_count();
-    s.steps = std::ceil(span / s.dt);
-    s.small_k_slope = slope;
-    s.predicted_error = err;
-    s.predicted_wall_s = opt.cost.wall_time(s.particles, s.steps, s.neighbours, integ);
-    return s;
+    return build_setting(pr, choices[choice], q, integ, cfl, fraction, limit, scene, slope, X / pr.k_max(), X, err,
+                         opt.cost);
   };
   auto make = [&](const Combo& cb, double X, double err) {
     const Operator& o = ops[cb.op];
