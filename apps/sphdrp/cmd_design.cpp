@@ -147,16 +147,9 @@ void register_design(CLI::App& app) {
     r.consistency = !o->no_consistency;
     r.nonneg = o->nonneg;
     if (o->norm_opt->count() > 0) r.max_symbol_norm = o->max_symbol_norm;
-    if (!o->integrator.empty()) {
-      r.integrator = sphdrp::parse_integrator(o->integrator);
-      if (o->cfl_opt->count() == 0) throw std::invalid_argument("--cfl: required with --integrator (c0 dt/dx, in (0, 10])");
-      r.cfl = o->cfl;
-      r.accumulated = o->accumulated;
-    } else if (o->accumulated) {
-      throw std::invalid_argument("--accumulated: only with --integrator (a fully discrete design)");
-    } else if (o->cfl_opt->count() > 0) {
-      throw std::invalid_argument("--cfl: only with --integrator (a fully discrete design)");
-    }
+    if (!o->integrator.empty()) r.integrator = sphdrp::parse_integrator(o->integrator);
+    if (o->cfl_opt->count() > 0) r.cfl = o->cfl;
+    r.accumulated = o->accumulated; // design::validate checks how the three go together
     r.algorithm = sphdrp::design::parse_algorithm(o->algorithm);
     r.starts = o->starts;
     r.seed = o->seed;

@@ -251,16 +251,9 @@ py::dict run_design(const DesignArgs& a) {
   r.consistency = !a.no_consistency;
   r.nonneg = a.nonneg;
   r.max_symbol_norm = a.max_symbol_norm;
-  if (a.integrator && !a.integrator->empty()) {
-    r.integrator = sphdrp::parse_integrator(*a.integrator);
-    if (!a.cfl) throw std::invalid_argument("--cfl: required with --integrator (c0 dt/dx, in (0, 10])");
-    r.cfl = *a.cfl;
-    r.accumulated = a.accumulated;
-  } else if (a.accumulated) {
-    throw std::invalid_argument("--accumulated: only with --integrator (a fully discrete design)");
-  } else if (a.cfl) {
-    throw std::invalid_argument("--cfl: only with --integrator (a fully discrete design)");
-  }
+  if (a.integrator && !a.integrator->empty()) r.integrator = sphdrp::parse_integrator(*a.integrator);
+  r.cfl = a.cfl;
+  r.accumulated = a.accumulated; // design::validate checks how the three go together
   r.algorithm = ds::parse_algorithm(a.algorithm);
   r.starts = static_cast<int>(a.starts);
   r.seed = a.seed;

@@ -83,6 +83,7 @@ TEST(FullyDiscreteDesign, BeatsTheSemiDiscreteDesignInsideTheScheme) {
   const auto fd = design::design_kernel(line_request(C, false));
   design::DesignRequest semi = line_request(C, false);
   semi.integrator.reset();
+  semi.cfl.reset();
   const auto sd = design::design_kernel(semi);
   const LineScheme fds = scheme_of(fd.kernel, C), sds = scheme_of(sd.kernel, C);
   const double k_fd = fds.deviating_point(tol), k_sd = sds.deviating_point(tol);
@@ -112,6 +113,7 @@ TEST(FullyDiscreteDesign, Rk4DesignBeatsTheSemiDiscreteDesignInsideTheRk4Scheme)
   const auto fd = design::design_kernel(r);
   design::DesignRequest semi = r;
   semi.integrator.reset();
+  semi.cfl.reset();
   const auto sd = design::design_kernel(semi);
   const Lattice line(LatticeKind::line);
   auto scheme_kstar = [&](const Kernel& k) {
@@ -169,6 +171,12 @@ TEST(FullyDiscreteDesign, BadRequestsNameTheOption) {
   r = line_request(1.0, true);
   r.integrator.reset();
   EXPECT_TRUE(StartsWith(msg(r), "--accumulated:"));
+  r = line_request(1.0, false);
+  r.cfl.reset();
+  EXPECT_TRUE(StartsWith(msg(r), "--cfl: required with --integrator"));
+  r = line_request(1.0, false);
+  r.integrator.reset();
+  EXPECT_TRUE(StartsWith(msg(r), "--cfl: only with --integrator"));
 }
 
 TEST(FullyDiscreteDesign, ShippedLeapfrogKernelMeasuresWhatItsFileSays) {

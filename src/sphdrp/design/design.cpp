@@ -202,8 +202,9 @@ public:
         if (std::abs(qs - q_) > 1e-12 * q_) q_samples_.push_back(make_sample(qs));
     zone_ = zone_samples(lattice_);
     symbol_bound_ = r.max_symbol_norm;
+    cfl_ = r.cfl.value_or(0.0);
     if (r.integrator) {
-      const double stable = stability_margin * stability_limit_nu(*r.integrator) / r.cfl;
+      const double stable = stability_margin * stability_limit_nu(*r.integrator) / *r.cfl;
       symbol_bound_ = symbol_bound_ ? std::min(*symbol_bound_, stable) : stable;
     }
     for (int i = 0; i < 80; ++i) nonneg_t_.push_back(kappa_ * i / 80.0);
@@ -346,16 +347,16 @@ public:
     f.objective.max_symbol_norm = req_.max_symbol_norm;
     if (req_.integrator) {
       f.objective.integrator = sphdrp::to_string(*req_.integrator);
-      f.objective.cfl = req_.cfl;
+      f.objective.cfl = cfl_;
       f.objective.accumulated = req_.accumulated;
     }
     f.achieved =
-        measure(out.kernel, q_, lattice_, req_.criterion, req_.tol, req_.form, req_.integrator, req_.cfl, req_.accumulated);
-    if (req_.integrator && *f.achieved.cfl_limit < req_.cfl)
+        measure(out.kernel, q_, lattice_, req_.criterion, req_.tol, req_.form, req_.integrator, cfl_, req_.accumulated);
+    if (req_.integrator && *f.achieved.cfl_limit < cfl_)
       throw std::runtime_error(fmt::format(
           "design: the designed kernel is unstable at --cfl {}: its exact limit is C_max = {:.6g} for {} (max |Ghat| dx "
           "= {:.6g} exceeds the sampled bound between the Brillouin-zone samples)",
-          req_.cfl, *f.achieved.cfl_limit, sphdrp::to_string(*req_.integrator), f.achieved.max_symbol_norm));
+          cfl_, *f.achieved.cfl_limit, sphdrp::to_string(*req_.integrator), f.achieved.max_symbol_norm));
     if (robust_) {
       f.achieved.robust_q_samples = robust_q_samples(q_, *req_.robust_q);
       double mn = std::numeric_limits<double>::infinity();
@@ -408,8 +409,8 @@ private:
 
   DirectionalMinimum fully_discrete_measure(const GradientOperator& op, const Lattice& lattice) const {
     return req_.accumulated
-               ? fully_discrete_reach_all_directions(op, lattice, req_.form, *req_.integrator, req_.cfl, req_.tol)
-               : fully_discrete_deviating_point_all_directions(op, lattice, req_.form, *req_.integrator, req_.cfl, req_.tol);
+               ? fully_discrete_reach_all_directions(op, lattice, req_.form, *req_.integrator, cfl_, req_.tol)
+               : fully_discrete_deviating_point_all_directions(op, lattice, req_.form, *req_.integrator, cfl_, req_.tol);
   }
 
   // A local run's end point is a candidate when every constraint holds to 1e-6, or when only
@@ -474,7 +475,7 @@ private:
   [[nodiscard]] CriterionAt criterion_at(double kbar, double dkbar, double x) const {
     CriterionAt out;
     if (req_.integrator) {
-      const double C = req_.cfl, nu = C * kbar;
+      const double C = cfl_, nu = C * kbar;
       const double th = discrete_phase(*req_.integrator, nu);
       const double dth = std::min(discrete_phase_derivative(*req_.integrator, nu), 1e6);
       out.c = th / (C * x) - 1.0;
@@ -495,7 +496,7 @@ private:
   // The symbol value the integrated error aims at: x, or for a fully discrete design the kbar
   // that makes the scheme exact, inverse_discrete_phase(C x) / C.
   [[nodiscard]] double target_symbol(double x) const {
-    return req_.integrator ? inverse_discrete_phase(*req_.integrator, req_.cfl * x) / req_.cfl : x;
+    return req_.integrator ? inverse_discrete_phase(*req_.integrator, cfl_ * x) / cfl_ : x;
   }
 
   // Consistency: first moment sum_j o_jx w_jx at the design q equals 1 (affine in p).
@@ -805,6 +806,7 @@ private:
   std::vector<Vec3> zone_;
   std::vector<double> nonneg_t_;
   std::optional<double> symbol_bound_; ///< max |Ghat| dx imposed on the zone samples
+  double cfl_ = 0.0;                   ///< the fully discrete design's C (0: none)
 };
 
 } // namespace
@@ -853,8 +855,9 @@ void validate(const DesignRequest& r) {
   if (r.max_symbol_norm && (!std::isfinite(*r.max_symbol_norm) || !(*r.max_symbol_norm > 0.0)))
     throw std::invalid_argument(fmt::format("--max-symbol-norm: {} must be finite and > 0", *r.max_symbol_norm));
   if (r.integrator) {
-    if (!std::isfinite(r.cfl) || !(r.cfl > 0.0) || !(r.cfl <= 10.0))
-      throw std::invalid_argument(fmt::format("--cfl: {} must be finite and in (0, 10] (c0 dt/dx)", r.cfl));
+    if (!r.cfl) throw std::invalid_argument("--cfl: required with --integrator (c0 dt/dx, in (0, 10])");
+    if (!std::isfinite(*r.cfl) || !(*r.cfl > 0.0) || !(*r.cfl <= 10.0))
+      throw std::invalid_argument(fmt::format("--cfl: {} must be finite and in (0, 10] (c0 dt/dx)", *r.cfl));
     if (r.criterion != Criterion::phase)
       throw std::invalid_argument("--criterion: a fully discrete design (--integrator) bounds the phase speed: use phase");
     if (r.lattice == LatticeKind::cubic)
@@ -863,6 +866,7 @@ void validate(const DesignRequest& r) {
   }
   if (r.accumulated && !r.integrator)
     throw std::invalid_argument("--accumulated: only with --integrator (a fully discrete design)");
+  if (r.cfl && !r.integrator) throw std::invalid_argument("--cfl: only with --integrator (a fully discrete design)");
   if (r.starts < 1 || r.starts > 1000) throw std::invalid_argument(fmt::format("--starts: {} must be in 1..1000", r.starts));
   if (r.max_evaluations < 10 || r.max_evaluations > 10000000)
     throw std::invalid_argument(fmt::format("--max-evaluations: {} must be in 10..1e7", r.max_evaluations));

@@ -81,7 +81,7 @@ struct DesignRequest {
   /// that C is imposed: max |Ghat| dx <= 0.98 nu_max / C on the sampled Brillouin zone (checked
   /// exactly afterwards: C <= C_max). Criterion phase only; 1D and 2D lattices.
   std::optional<Integrator> integrator;
-  double cfl = 0.0;
+  std::optional<double> cfl; ///< required with `integrator`, refused without it
   /// With an integrator: bound the phase error accumulated over a fixed distance by every wave
   /// of the band instead of the relative speed error at every k (--accumulated):
   ///   x |c_num(x)/c0 - 1| <= tol X  for 0 < x <= X,
