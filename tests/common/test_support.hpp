@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -25,6 +26,9 @@
 #include "sphdrp/common/errors.hpp"
 
 namespace sphdrp::test {
+
+/// The unit vector along x (the paper's direction theta = 0).
+inline constexpr std::array<double, 3> unit_x{1.0, 0.0, 0.0};
 
 /// |actual - expected| <= abs_tol + rel_tol |expected|, with a readable failure message.
 inline ::testing::AssertionResult IsNear(long double actual, long double expected, long double abs_tol,

@@ -26,7 +26,7 @@ namespace sphdrp {
 namespace {
 
 using test::IsNear;
-const Vec3 ex{1.0, 0.0, 0.0};
+using test::unit_x;
 
 DeviationSettings settings(Criterion c, double tol, double kdx_max = pi) {
   DeviationSettings s;
@@ -68,13 +68,13 @@ std::vector<MechanicsCase> mechanics_cases() {
   const Vec3 e30 = direction_vector(30.0), e17 = direction_vector(17.0), e3d = direction_vector(20.0, 10.0);
   const Lattice line(LatticeKind::line);
   return {
-      {"cubic 1.02 line abs", sph("cubic", 1.02, LatticeKind::line), ex, SymbolForm::directional, Criterion::abs,
+      {"cubic 1.02 line abs", sph("cubic", 1.02, LatticeKind::line), unit_x, SymbolForm::directional, Criterion::abs,
        0.005},
-      {"cubic 1.02 square abs", sph("cubic", 1.02, LatticeKind::square), ex, SymbolForm::directional, Criterion::abs,
-       0.005},
-      {"cubic 1.02 square phase", sph("cubic", 1.02, LatticeKind::square), ex, SymbolForm::directional,
+      {"cubic 1.02 square abs", sph("cubic", 1.02, LatticeKind::square), unit_x, SymbolForm::directional,
+       Criterion::abs, 0.005},
+      {"cubic 1.02 square phase", sph("cubic", 1.02, LatticeKind::square), unit_x, SymbolForm::directional,
        Criterion::phase, 0.02},
-      {"cubic 1.02 square group", sph("cubic", 1.02, LatticeKind::square), ex, SymbolForm::directional,
+      {"cubic 1.02 square group", sph("cubic", 1.02, LatticeKind::square), unit_x, SymbolForm::directional,
        Criterion::group, 0.05},
       {"quintic 1.5 hex 17 abs", sph("quintic", 1.5, LatticeKind::hex), e17, SymbolForm::directional, Criterion::abs,
        0.005},
@@ -87,44 +87,44 @@ std::vector<MechanicsCase> mechanics_cases() {
        Criterion::phase, 0.01},
       {"gaussian 1.3 cubic acoustic group corr", sph("gaussian", 1.3, LatticeKind::cubic, Correction::first_moment),
        e3d, SymbolForm::acoustic, Criterion::group, 0.01},
-      {"cubic 2.02 square group corr", sph("cubic", 2.02, LatticeKind::square, Correction::first_moment), ex,
+      {"cubic 2.02 square group corr", sph("cubic", 2.02, LatticeKind::square, Correction::first_moment), unit_x,
        SymbolForm::directional, Criterion::group, 0.003},
-      {"drp_tw1993 abs", stencil_gradient(stencil("drp_tw1993"), line), ex, SymbolForm::directional, Criterion::abs,
+      {"drp_tw1993 abs", stencil_gradient(stencil("drp_tw1993"), line), unit_x, SymbolForm::directional, Criterion::abs,
        0.005},
-      {"drp_tw1993 abs 0.011 (past the overshoot)", stencil_gradient(stencil("drp_tw1993"), line), ex,
+      {"drp_tw1993 abs 0.011 (past the overshoot)", stencil_gradient(stencil("drp_tw1993"), line), unit_x,
        SymbolForm::directional, Criterion::abs, 0.011},
-      {"cd6 phase", stencil_gradient(stencil("cd6"), line), ex, SymbolForm::directional, Criterion::phase, 0.001},
-      {"bb_fdo13p group", stencil_gradient(stencil("bb_fdo13p"), line), ex, SymbolForm::directional, Criterion::group,
-       0.003},
+      {"cd6 phase", stencil_gradient(stencil("cd6"), line), unit_x, SymbolForm::directional, Criterion::phase, 0.001},
+      {"bb_fdo13p group", stencil_gradient(stencil("bb_fdo13p"), line), unit_x, SymbolForm::directional,
+       Criterion::group, 0.003},
       // Tam & Webb's overshoot peaks at +0.010587 near k dx 1.18: with tol just below it the
       // first failure is a window a few 1e-3 wide, which a scan with too long steps jumps over.
-      {"drp_tw1993 abs 0.0105 (narrow window)", stencil_gradient(stencil("drp_tw1993"), line), ex,
+      {"drp_tw1993 abs 0.0105 (narrow window)", stencil_gradient(stencil("drp_tw1993"), line), unit_x,
        SymbolForm::directional, Criterion::abs, 0.0105},
-      {"drp_tw1993 abs 0.01058 (window 0.016 wide)", stencil_gradient(stencil("drp_tw1993"), line), ex,
+      {"drp_tw1993 abs 0.01058 (window 0.016 wide)", stencil_gradient(stencil("drp_tw1993"), line), unit_x,
        SymbolForm::directional, Criterion::abs, 0.01058},
-      {"drp_tw1993 abs 0.0105868 (window ~0.002 wide)", stencil_gradient(stencil("drp_tw1993"), line), ex,
+      {"drp_tw1993 abs 0.0105868 (window ~0.002 wide)", stencil_gradient(stencil("drp_tw1993"), line), unit_x,
        SymbolForm::directional, Criterion::abs, 0.0105868},
       // The same kind of narrow windows for the general scan (phase, group, acoustic form):
       // humps of |c| at 0.0091439 (tw phase, k dx 1.133), 0.0223899 (tw group, 0.943),
       // 0.0027603 (tam7 group, 0.680) and 0.0018472 (bb_fdo13p group, 1.311, after two lower humps).
-      {"drp_tw1993 acoustic abs 0.0105868 (window)", stencil_gradient(stencil("drp_tw1993"), line), ex,
+      {"drp_tw1993 acoustic abs 0.0105868 (window)", stencil_gradient(stencil("drp_tw1993"), line), unit_x,
        SymbolForm::acoustic, Criterion::abs, 0.0105868},
-      {"drp_tw1993 phase 0.009143 (window)", stencil_gradient(stencil("drp_tw1993"), line), ex, SymbolForm::directional,
-       Criterion::phase, 0.009143},
-      {"drp_tw1993 group 0.022389 (window)", stencil_gradient(stencil("drp_tw1993"), line), ex, SymbolForm::directional,
-       Criterion::group, 0.022389},
-      {"drp_tam7 group 0.00276 (window)", stencil_gradient(stencil("drp_tam7"), line), ex, SymbolForm::directional,
+      {"drp_tw1993 phase 0.009143 (window)", stencil_gradient(stencil("drp_tw1993"), line), unit_x,
+       SymbolForm::directional, Criterion::phase, 0.009143},
+      {"drp_tw1993 group 0.022389 (window)", stencil_gradient(stencil("drp_tw1993"), line), unit_x,
+       SymbolForm::directional, Criterion::group, 0.022389},
+      {"drp_tam7 group 0.00276 (window)", stencil_gradient(stencil("drp_tam7"), line), unit_x, SymbolForm::directional,
        Criterion::group, 0.00276},
-      {"bb_fdo13p group 0.001847 (window)", stencil_gradient(stencil("bb_fdo13p"), line), ex, SymbolForm::directional,
-       Criterion::group, 0.001847},
+      {"bb_fdo13p group 0.001847 (window)", stencil_gradient(stencil("bb_fdo13p"), line), unit_x,
+       SymbolForm::directional, Criterion::group, 0.001847},
       // Extremes: very wide supports (about 5000 and 31000 neighbours).
-      {"cubic 20 square abs", sph("cubic", 20.0, LatticeKind::square), ex, SymbolForm::directional, Criterion::abs,
+      {"cubic 20 square abs", sph("cubic", 20.0, LatticeKind::square), unit_x, SymbolForm::directional, Criterion::abs,
        0.005},
       {"cubic 20 square 45 acoustic abs", sph("cubic", 20.0, LatticeKind::square), direction_vector(45.0),
        SymbolForm::acoustic, Criterion::abs, 0.005},
-      {"cubic 50 square abs", sph("cubic", 50.0, LatticeKind::square), ex, SymbolForm::directional, Criterion::abs,
+      {"cubic 50 square abs", sph("cubic", 50.0, LatticeKind::square), unit_x, SymbolForm::directional, Criterion::abs,
        0.005},
-      {"cubic 50 square group corr", sph("cubic", 50.0, LatticeKind::square, Correction::first_moment), ex,
+      {"cubic 50 square group corr", sph("cubic", 50.0, LatticeKind::square, Correction::first_moment), unit_x,
        SymbolForm::directional, Criterion::group, 0.005},
   };
 }
@@ -176,7 +176,7 @@ TEST(DeviatingPoint, FailsAtOriginJustAboveTheSmallestQ) {
   for (double q : {0.5 + 1e-10, 0.5 + 5e-10, 0.5 + 1e-9}) {
     for (LatticeKind kind : {LatticeKind::line, LatticeKind::square}) {
       const GradientOperator op = sph("cubic", q, kind);
-      const DeviatingPoint p = deviating_point(op, ex, SymbolForm::directional, settings(Criterion::phase, 0.005));
+      const DeviatingPoint p = deviating_point(op, unit_x, SymbolForm::directional, settings(Criterion::phase, 0.005));
       EXPECT_EQ(p.status, DeviationStatus::fails_at_origin) << q;
       EXPECT_EQ(p.kstar_dx, 0.0);
       EXPECT_EQ(p.ppw, std::numeric_limits<double>::infinity());
@@ -185,15 +185,15 @@ TEST(DeviatingPoint, FailsAtOriginJustAboveTheSmallestQ) {
       EXPECT_FALSE(p.note.empty());
       // The group criterion fails there too; the abs criterion does not fail at the origin but
       // at |kbar - k| = k = tol.
-      EXPECT_EQ(deviating_point(op, ex, SymbolForm::directional, settings(Criterion::group, 0.005)).status,
+      EXPECT_EQ(deviating_point(op, unit_x, SymbolForm::directional, settings(Criterion::group, 0.005)).status,
                 DeviationStatus::fails_at_origin);
-      const DeviatingPoint a = deviating_point(op, ex, SymbolForm::directional, settings(Criterion::abs, 0.005));
+      const DeviatingPoint a = deviating_point(op, unit_x, SymbolForm::directional, settings(Criterion::abs, 0.005));
       EXPECT_EQ(a.status, DeviationStatus::found);
       EXPECT_TRUE(IsNear(a.kstar_dx, 0.005, 1e-9));
     }
   }
   // The raw cubic spline at q = 1.02 on the square lattice is 1.1 % fast: phase with tol 0.005 fails at the origin.
-  const DeviatingPoint p = deviating_point(sph("cubic", 1.02, LatticeKind::square), ex, SymbolForm::directional,
+  const DeviatingPoint p = deviating_point(sph("cubic", 1.02, LatticeKind::square), unit_x, SymbolForm::directional,
                                            settings(Criterion::phase, 0.005));
   EXPECT_EQ(p.status, DeviationStatus::fails_at_origin);
   EXPECT_TRUE(IsNear(p.error_at_origin, 0.011, 1.5e-3));
@@ -201,12 +201,12 @@ TEST(DeviatingPoint, FailsAtOriginJustAboveTheSmallestQ) {
 
 TEST(DeviatingPoint, HoldsToLimit) {
   const GradientOperator op = sph("cubic", 1.0, LatticeKind::line);
-  const DeviatingPoint a = deviating_point(op, ex, SymbolForm::directional, settings(Criterion::abs, 0.005, 0.2));
+  const DeviatingPoint a = deviating_point(op, unit_x, SymbolForm::directional, settings(Criterion::abs, 0.005, 0.2));
   EXPECT_EQ(a.status, DeviationStatus::holds_to_limit);
   EXPECT_EQ(a.kstar_dx, 0.2);
   EXPECT_FALSE(a.note.empty());
   // |sin x - x| <= pi everywhere: a huge tolerance holds to Nyquist.
-  const DeviatingPoint b = deviating_point(op, ex, SymbolForm::directional, settings(Criterion::abs, 10.0));
+  const DeviatingPoint b = deviating_point(op, unit_x, SymbolForm::directional, settings(Criterion::abs, 10.0));
   EXPECT_EQ(b.status, DeviationStatus::holds_to_limit);
   EXPECT_EQ(b.kstar_dx, pi);
   EXPECT_TRUE(IsNear(b.ppw, 2.0, 1e-15));
@@ -222,24 +222,24 @@ TEST(DeviatingPoint, TinyTolerancesNearTheOrigin) {
     auto f = [](LD x) { return x - std::sin(x); };  // fine in long double for x >= 1e-3
     LD x = std::cbrt(6.0L * tol);
     for (int it = 0; it < 50; ++it) x -= (f(x) - tol) / (1.0L - std::cos(x));
-    const DeviatingPoint a = deviating_point(op, ex, SymbolForm::directional, settings(Criterion::abs, tol));
+    const DeviatingPoint a = deviating_point(op, unit_x, SymbolForm::directional, settings(Criterion::abs, tol));
     EXPECT_TRUE(IsNear(a.kstar_dx, static_cast<double>(x), 0.0, 1e-8)) << "abs tol " << tol;
     LD y = std::sqrt(6.0L * tol);
     for (int it = 0; it < 50; ++it) {
       const LD g = 1.0L - std::sin(y) / y - tol, dg = (std::sin(y) - y * std::cos(y)) / (y * y);
       y -= g / dg;
     }
-    const DeviatingPoint p = deviating_point(op, ex, SymbolForm::directional, settings(Criterion::phase, tol));
+    const DeviatingPoint p = deviating_point(op, unit_x, SymbolForm::directional, settings(Criterion::phase, tol));
     EXPECT_TRUE(IsNear(p.kstar_dx, static_cast<double>(y), 0.0, 1e-6)) << "phase tol " << tol;
     const LD z = 2.0L * std::asin(std::sqrt(static_cast<LD>(tol) / 2.0L));
-    const DeviatingPoint g = deviating_point(op, ex, SymbolForm::directional, settings(Criterion::group, tol));
+    const DeviatingPoint g = deviating_point(op, unit_x, SymbolForm::directional, settings(Criterion::group, tol));
     EXPECT_TRUE(IsNear(g.kstar_dx, static_cast<double>(z), 0.0, 1e-6)) << "group tol " << tol;
   }
 }
 
 TEST(DeviatingPoint, BadSettingsThrow) {
   const GradientOperator op = sph("cubic", 1.02, LatticeKind::square);
-  const ModifiedWavenumber mw(op, ex, SymbolForm::directional);
+  const ModifiedWavenumber mw(op, unit_x, SymbolForm::directional);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   for (double tol : {0.0, -0.005, nan, inf}) {
     const auto s = settings(Criterion::abs, tol);
@@ -272,7 +272,7 @@ TEST(DeviatingPoint, PaperReferenceValues) {
   // docs/references.md (computed; cubic spline, abs criterion, tol 0.005, along x), rounded to 3 decimals.
   const auto abs = settings(Criterion::abs, 0.005);
   auto kstar = [&](double q, LatticeKind kind) {
-    return deviating_point(sph("cubic", q, kind), ex, SymbolForm::directional, abs).kstar_dx;
+    return deviating_point(sph("cubic", q, kind), unit_x, SymbolForm::directional, abs).kstar_dx;
   };
   EXPECT_TRUE(IsNear(kstar(1.0, LatticeKind::line), 0.311, 1e-3));
   EXPECT_TRUE(IsNear(kstar(1.02, LatticeKind::line), 0.315, 1e-3));
@@ -330,7 +330,7 @@ TEST(DeviatingPoint, AllDirectionsMinimumIsBelowEverySampledDirection) {
     // And it is the minimum, not just any small value: within 1e-3 of the sampled minimum.
     EXPECT_GE(m.point.kstar_dx, sampled_min - 1e-3) << ctx;
     // The axis is one of the sampled directions' neighbours: the min is also <= the axis value.
-    EXPECT_LE(m.point.kstar_dx, deviating_point(op, ex, c.form, s).kstar_dx + 1e-12) << ctx;
+    EXPECT_LE(m.point.kstar_dx, deviating_point(op, unit_x, c.form, s).kstar_dx + 1e-12) << ctx;
   }
 }
 

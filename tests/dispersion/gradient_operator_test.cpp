@@ -26,8 +26,6 @@ namespace {
 
 using test::IsNear;
 using cplx = std::complex<double>;
-const std::vector<LatticeKind> all_kinds = {LatticeKind::line, LatticeKind::square, LatticeKind::hex,
-                                            LatticeKind::cubic};
 
 TEST(SphGradient, CubicAtQOneOnTheLineIsTheCd2Stencil) {
   // h = dx: only r = 1 lies inside 2h; V sigma/h^2 |w'(1)| = (2/3)(3/4) = 1/2.
@@ -45,7 +43,7 @@ TEST(SphGradient, CubicAtQOneOnTheLineIsTheCd2Stencil) {
 TEST(SphGradient, WeightsAreVGradWFromTheLongDoubleShapes) {
   // w_j = V_j grad_i W_ij = V (-o/r) sigma/q^(d+1) w'(r/q) with w' from builtin.hpp in long double.
   const Kernel k = builtin_kernel("cubic");
-  for (LatticeKind kind : all_kinds) {
+  for (LatticeKind kind : all_lattice_kinds) {
     const Lattice lat(kind);
     for (double q : {0.8, 1.02, 1.7, 3.3}) {
       const GradientOperator op = sph_gradient(k, q, lat);
@@ -72,7 +70,7 @@ TEST(SphGradient, WeightsSumToZeroAndAreAntisymmetric) {
   // Eq. 9: sum_j V_j grad_i W_ij = 0 on a symmetric lattice; w(-o) = -w(o).
   for (const auto& name : builtin_kernel_names()) {
     const Kernel k = builtin_kernel(name);
-    for (LatticeKind kind : all_kinds) {
+    for (LatticeKind kind : all_lattice_kinds) {
       for (double q : {0.75, 1.02, 1.5, 2.37}) {
         const GradientOperator op = sph_gradient(k, q, Lattice(kind));
         double wmax = 0.0;
@@ -122,7 +120,7 @@ TEST(SphGradient, FirstMomentOfTheCubicSplineOnTheLine) {
 TEST(SphGradient, FirstMomentCorrectionGivesTheIdentity) {
   for (const auto& name : builtin_kernel_names()) {
     const Kernel k = builtin_kernel(name);
-    for (LatticeKind kind : all_kinds) {
+    for (LatticeKind kind : all_lattice_kinds) {
       for (double q : {0.75, 1.02, 1.5, 2.37}) {
         const GradientOperator raw = sph_gradient(k, q, Lattice(kind));
         const GradientOperator op = first_moment_corrected(raw);

@@ -28,10 +28,8 @@ namespace sphdrp {
 namespace {
 
 using test::IsNear;
+using test::unit_x;
 using LD = long double;
-const std::vector<LatticeKind> all_kinds = {LatticeKind::line, LatticeKind::square, LatticeKind::hex,
-                                            LatticeKind::cubic};
-const Vec3 ex{1.0, 0.0, 0.0};
 
 /// k dx samples from 1e-8 to pi: 40 log-spaced below 1, 200 linear in [0, pi], and pi itself.
 std::vector<double> kdx_samples() {
@@ -41,7 +39,7 @@ std::vector<double> kdx_samples() {
   return x;
 }
 
-ModifiedWavenumber mw_of(const std::string& kernel, double q, LatticeKind kind, const Vec3& e = ex,
+ModifiedWavenumber mw_of(const std::string& kernel, double q, LatticeKind kind, const Vec3& e = unit_x,
                          SymbolForm form = SymbolForm::directional, Correction c = Correction::none) {
   return ModifiedWavenumber(with_correction(sph_gradient(builtin_kernel(kernel), q, Lattice(kind)), c), e, form);
 }
@@ -57,7 +55,7 @@ TEST(ModifiedWavenumber, CubicAtQOneOnTheLineIsSine) {
   }
   EXPECT_TRUE(IsNear(mw.small_k_slope(), 1.0, 1e-15));
   // The same as the cd2 stencil's symbol, term by term.
-  const ModifiedWavenumber cd2(stencil_gradient(stencil("cd2"), Lattice(LatticeKind::line)), ex,
+  const ModifiedWavenumber cd2(stencil_gradient(stencil("cd2"), Lattice(LatticeKind::line)), unit_x,
                                SymbolForm::directional);
   ASSERT_EQ(mw.terms(), cd2.terms());
   for (std::size_t m = 0; m < mw.terms(); ++m) {
@@ -113,7 +111,7 @@ TEST(ModifiedWavenumber, UniformGridEvaluationMatchesPointwise) {
 TEST(ModifiedWavenumber, DerivativesMatchFiniteDifferences) {
   const double d = 1e-5;
   for (const auto& name : builtin_kernel_names()) {
-    for (LatticeKind kind : all_kinds) {
+    for (LatticeKind kind : all_lattice_kinds) {
       for (SymbolForm form : {SymbolForm::directional, SymbolForm::acoustic}) {
         const Vec3 e = kind == LatticeKind::cubic ? direction_vector(20.0, 10.0)
                                                   : direction_vector(kind == LatticeKind::line ? 0.0 : 17.0);
@@ -152,8 +150,8 @@ TEST(ModifiedWavenumber, CubicSplineSlopeIsOneAtIntegerQOnly) {
 
 TEST(ModifiedWavenumber, FirstMomentCorrectionMakesTheSlopeOne) {
   for (const auto& name : builtin_kernel_names()) {
-    for (LatticeKind kind : all_kinds) {
-      std::vector<Vec3> dirs = {ex};
+    for (LatticeKind kind : all_lattice_kinds) {
+      std::vector<Vec3> dirs = {unit_x};
       if (Lattice(kind).dim() >= 2) {
         dirs.push_back(direction_vector(30.0));
         dirs.push_back(direction_vector(45.0));
@@ -245,8 +243,8 @@ TEST(ModifiedWavenumber, HexagonalLatticeSymmetries) {
 TEST(ModifiedWavenumber, DirectionalAndAcousticForms) {
   for (const auto& name : builtin_kernel_names()) {
     // On the axis of the square lattice Ghat is parallel to e: the forms coincide.
-    const ModifiedWavenumber d0 = mw_of(name, 1.3, LatticeKind::square, ex, SymbolForm::directional);
-    const ModifiedWavenumber a0 = mw_of(name, 1.3, LatticeKind::square, ex, SymbolForm::acoustic);
+    const ModifiedWavenumber d0 = mw_of(name, 1.3, LatticeKind::square, unit_x, SymbolForm::directional);
+    const ModifiedWavenumber a0 = mw_of(name, 1.3, LatticeKind::square, unit_x, SymbolForm::acoustic);
     // Along the diagonal too, by the mirror symmetry about it.
     const ModifiedWavenumber d45 =
         mw_of(name, 1.3, LatticeKind::square, direction_vector(45.0), SymbolForm::directional);
@@ -293,7 +291,7 @@ TEST(ModifiedWavenumber, DirectionsAndParsing) {
 TEST(ModifiedWavenumber, JetMatchesValueSlopeAndFiniteDifferenceCurvature) {
   const double d = 1e-4;
   for (SymbolForm form : {SymbolForm::directional, SymbolForm::acoustic}) {
-    for (LatticeKind kind : all_kinds) {
+    for (LatticeKind kind : all_lattice_kinds) {
       const Vec3 e = kind == LatticeKind::cubic ? direction_vector(20.0, 10.0)
                                                 : direction_vector(kind == LatticeKind::line ? 0.0 : 17.0);
       const ModifiedWavenumber mw = mw_of("quintic", 1.3, kind, e, form);

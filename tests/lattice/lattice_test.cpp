@@ -21,8 +21,6 @@ namespace sphdrp {
 namespace {
 
 using test::IsNear;
-const std::vector<LatticeKind> all_kinds = {LatticeKind::line, LatticeKind::square, LatticeKind::hex,
-                                            LatticeKind::cubic};
 
 /// Independent count of lattice points with 0 < |x| < radius: enumerate integer combinations
 /// of the primitive vectors (line e1; square e1, e2; hex a1 = (1, 0), a2 = (1/2, sqrt(3)/2);
@@ -72,7 +70,7 @@ TEST(Lattice, DimensionsVolumesAndNames) {
   EXPECT_EQ(Lattice(LatticeKind::cubic).particle_volume(), 1.0);
   // Hexagonal: |a1 x a2| = sqrt(3)/2.
   EXPECT_TRUE(IsNear(Lattice(LatticeKind::hex).particle_volume(), std::sqrt(3.0) / 2.0, 1e-16));
-  for (LatticeKind k : all_kinds) EXPECT_EQ(parse_lattice(Lattice(k).name()), k);
+  for (LatticeKind k : all_lattice_kinds) EXPECT_EQ(parse_lattice(Lattice(k).name()), k);
   EXPECT_EQ(default_lattice(1), LatticeKind::line);
   EXPECT_EQ(default_lattice(2), LatticeKind::square);
   EXPECT_EQ(default_lattice(3), LatticeKind::cubic);
@@ -85,7 +83,7 @@ TEST(Lattice, DimensionsVolumesAndNames) {
 TEST(Lattice, VolumeIsTheAreaPerPointForLargeRadii) {
   // N(R) V -> pi R^2 (2D), 4/3 pi R^3 (3D), 2R (1D): the particle volume is the real density.
   const double R = 40.5;
-  for (LatticeKind k : all_kinds) {
+  for (LatticeKind k : all_lattice_kinds) {
     const Lattice lat(k);
     const double n = static_cast<double>(lat.neighbours(R).size() + 1);
     const double ball = lat.dim() == 1   ? 2 * R
@@ -125,7 +123,7 @@ TEST(Lattice, ShellCounts) {
 }
 
 TEST(Lattice, CountsMatchBruteForceEnumeration) {
-  for (LatticeKind k : all_kinds) {
+  for (LatticeKind k : all_lattice_kinds) {
     const Lattice lat(k);
     for (double r : {0.5, 1.0, 1.0 + 1e-9, 1.7320508075688772 + 1e-9, 2.04, 3.0, 3.33, 4.5, 6.06, 9.1}) {
       if (k == LatticeKind::cubic && r > 6.5) continue;
@@ -135,7 +133,7 @@ TEST(Lattice, CountsMatchBruteForceEnumeration) {
 }
 
 TEST(Lattice, OffsetsAreSymmetricSortedAndInside) {
-  for (LatticeKind k : all_kinds) {
+  for (LatticeKind k : all_lattice_kinds) {
     const Lattice lat(k);
     const double radius = 4.3;
     const auto v = lat.neighbours(radius);

@@ -92,8 +92,7 @@ namespace sphdrp::acoustics {
 
 std::vector<double> gaussian_bump(const DuctScene& s, double amplitude, double xc, double yc, double width) {
   if (!std::isfinite(amplitude)) throw invalid_input("amplitude", fmt::format("{} must be finite", amplitude));
-  if (!(width > 0.0) || !std::isfinite(width))
-    throw invalid_input("width", fmt::format("{} must be finite and > 0", width));
+  require_finite_positive("width", width);
   std::vector<double> p(s.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double ddx = s.x(s.column(i)) - xc, ddy = s.y(s.row(i)) - yc;

@@ -132,7 +132,7 @@ ResolvedOperator resolve(const OperatorRequest& req) {
     else
       throw invalid_input(
           "q", fmt::format("required for the built-in kernel '{}'; valid: finite q = h/dx > 0", kernel->name()));
-    if (!std::isfinite(q) || !(q > 0.0)) throw invalid_input("q", fmt::format("{} must be finite and > 0", q));
+    require_finite_positive("q", q);
     r.source_kind = "kernel";
     r.name = kernel->name();
     r.q = q;
@@ -336,14 +336,10 @@ SweepOutput run_sweep(const SweepRequest& req) {
   (void)parse_form(req.form);
   (void)parse_correction(req.correction);
   (void)parse_criterion(req.criterion);
-  if (!std::isfinite(req.tol) || !(req.tol > 0.0))
-    throw invalid_input("tol", fmt::format("{} must be finite and > 0", req.tol));
-  if (!std::isfinite(req.q_min) || !(req.q_min > 0.0))
-    throw invalid_input("q_min", fmt::format("{} must be finite and > 0", req.q_min));
-  if (!std::isfinite(req.q_max) || !(req.q_max > 0.0))
-    throw invalid_input("q_max", fmt::format("{} must be finite and > 0", req.q_max));
-  if (!std::isfinite(req.q_step) || !(req.q_step > 0.0))
-    throw invalid_input("q_step", fmt::format("{} must be finite and > 0", req.q_step));
+  require_finite_positive("tol", req.tol);
+  require_finite_positive("q_min", req.q_min);
+  require_finite_positive("q_max", req.q_max);
+  require_finite_positive("q_step", req.q_step);
   if (!std::isfinite(req.min_prominence) || req.min_prominence < 0.0)
     throw invalid_input("min_prominence", fmt::format("{} must be finite and >= 0", req.min_prominence));
   if (req.threads < 0 || req.threads > 1024)

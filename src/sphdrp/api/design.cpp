@@ -180,8 +180,7 @@ design::DesignRequest design_request(const DesignOptions& o, const std::string& 
   } else {
     r.lattice = default_lattice(dim);
   }
-  if (!std::isfinite(o.radius) || !(o.radius > 0.0))
-    throw invalid_input("radius", fmt::format("{} must be finite and > 0", o.radius));
+  require_finite_positive("radius", o.radius);
   r.radius = o.radius;
   if (o.q && (!std::isfinite(*o.q) || !(*o.q > 0.0)))
     throw invalid_input("q", fmt::format("{} must be finite and > 0", *o.q));
@@ -192,8 +191,7 @@ design::DesignRequest design_request(const DesignOptions& o, const std::string& 
   r.objective = design::parse_objective(o.objective);
   if (o.eta != "sweep") r.eta = parse_eta(o.eta);
   r.criterion = parse_criterion(o.criterion);
-  if (!std::isfinite(o.tol) || !(o.tol > 0.0))
-    throw invalid_input("tol", fmt::format("{} must be finite and > 0", o.tol));
+  require_finite_positive("tol", o.tol);
   r.tol = o.tol;
   r.form = parse_form(o.form);
   if (o.robust_q && (!std::isfinite(*o.robust_q) || !(*o.robust_q > 0.0)))

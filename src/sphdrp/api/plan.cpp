@@ -17,10 +17,6 @@ namespace sphdrp::api {
 
 namespace {
 
-void check_positive(const char* name, double v) {
-  if (!std::isfinite(v) || !(v > 0.0)) throw invalid_input(name, fmt::format("{} must be finite and > 0", v));
-}
-
 void check_integer(const char* name, long long v, long long lo, long long hi) {
   if (v < lo || v > hi) throw invalid_input(name, fmt::format("{} is outside {}..{}", v, lo, hi));
 }
@@ -200,21 +196,21 @@ Json setting_json(const plan::Setting& s) {
 
 void validate(const PlanRequest& req) {
   // Values in the CLI's option order, then the required options (CLI11's order).
-  if (req.fmax) check_positive("fmax", *req.fmax);
-  check_positive("c0", req.c0);
-  if (req.distance) check_positive("distance", *req.distance);
-  if (req.max_phase_error) check_positive("max_phase_error", *req.max_phase_error);
+  if (req.fmax) require_finite_positive("fmax", *req.fmax);
+  require_finite_positive("c0", req.c0);
+  if (req.distance) require_finite_positive("distance", *req.distance);
+  if (req.max_phase_error) require_finite_positive("max_phase_error", *req.max_phase_error);
   if (req.dim) check_integer("dim", *req.dim, 1, 3);
-  for (double q : req.q) check_positive("q", q);
+  for (double q : req.q) require_finite_positive("q", q);
   if (req.correction != "both" && req.correction != "none" && req.correction != "first-moment")
     throw invalid_input("correction", fmt::format("unknown '{}'; valid: none, first-moment, both", req.correction));
   for (const std::string& i : req.integrators)
     if (i != "leapfrog" && i != "rk4")
       throw invalid_input("integrators", fmt::format("unknown '{}'; valid: leapfrog, rk4", i));
-  if (req.length) check_positive("length", *req.length);
-  check_positive("width", req.width);
-  check_positive("depth", req.depth);
-  if (req.time_span) check_positive("time_span", *req.time_span);
+  if (req.length) require_finite_positive("length", *req.length);
+  require_finite_positive("width", req.width);
+  require_finite_positive("depth", req.depth);
+  if (req.time_span) require_finite_positive("time_span", *req.time_span);
   if (req.max_cfl_fraction &&
       (!std::isfinite(*req.max_cfl_fraction) || !(*req.max_cfl_fraction > 0.0) || !(*req.max_cfl_fraction <= 1.0)))
     throw invalid_input("max_cfl_fraction", fmt::format("{} must be finite and in (0, 1]", *req.max_cfl_fraction));
@@ -224,7 +220,7 @@ void validate(const PlanRequest& req) {
   if (req.cost_t_pair && (!std::isfinite(*req.cost_t_pair) || *req.cost_t_pair < 0.0))
     throw invalid_input("cost_t_pair", fmt::format("{} must be finite and >= 0", *req.cost_t_pair));
   check_integer("validate", req.validate, 0, 100);
-  check_positive("validate_max_wall", req.validate_max_wall);
+  require_finite_positive("validate_max_wall", req.validate_max_wall);
   check_integer("threads", req.threads, 0, 1024);
   check_required("fmax", req.fmax.has_value());
   check_required("distance", req.distance.has_value());

@@ -14,10 +14,6 @@ namespace sphdrp::api {
 
 namespace {
 
-void check_positive(const char* name, double v) {
-  if (!std::isfinite(v) || !(v > 0.0)) throw invalid_input(name, fmt::format("{} must be finite and > 0", v));
-}
-
 // CLI11's wording for Option::excludes and Option::needs, so that the message does not depend
 // on which front end found the conflict.
 void excludes(bool first_given, const char* first, bool second_given, const char* second) {
@@ -164,20 +160,20 @@ void validate(const StabilityRequest& req) {
   check_values(req.op);
   if (req.integrator != "all" && req.integrator != "leapfrog" && req.integrator != "rk4")
     throw invalid_input("integrator", fmt::format("unknown '{}'; valid: leapfrog, rk4, all", req.integrator));
-  for (double c : req.cfl) check_positive("cfl", c);
+  for (double c : req.cfl) require_finite_positive("cfl", c);
   if (req.cfl_fraction)
-    for (double f : *req.cfl_fraction) check_positive("cfl_fraction", f);
+    for (double f : *req.cfl_fraction) require_finite_positive("cfl_fraction", f);
   for (double x : req.kdx)
     if (!(x > 0.0) || !(x <= pi + 1e-12)) throw invalid_input("kdx", fmt::format("{} must be in (0, pi]", x));
   if (req.n && (*req.n < 1 || *req.n > 1000000))
     throw invalid_input("n", fmt::format("{} is outside 1..1000000", *req.n));
   if (req.kdx_max && (!std::isfinite(*req.kdx_max) || !(*req.kdx_max > 0.0) || !(*req.kdx_max <= pi)))
     throw invalid_input("kdx_max", fmt::format("{} must be finite and in (0, pi]", *req.kdx_max));
-  if (req.q_min) check_positive("q_min", *req.q_min);
-  if (req.q_max) check_positive("q_max", *req.q_max);
-  if (req.q_step) check_positive("q_step", *req.q_step);
-  if (req.c0) check_positive("c0", *req.c0);
-  if (req.dx) check_positive("dx", *req.dx);
+  if (req.q_min) require_finite_positive("q_min", *req.q_min);
+  if (req.q_max) require_finite_positive("q_max", *req.q_max);
+  if (req.q_step) require_finite_positive("q_step", *req.q_step);
+  if (req.c0) require_finite_positive("c0", *req.c0);
+  if (req.dx) require_finite_positive("dx", *req.dx);
   check_exclusions(req.op);
   excludes(!req.cfl.empty(), "cfl", req.cfl_fraction.has_value(), "cfl_fraction");
   excludes(!req.kdx.empty(), "kdx", req.n.has_value(), "n");

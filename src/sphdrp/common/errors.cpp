@@ -1,5 +1,8 @@
 #include "sphdrp/common/errors.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <utility>
 
 namespace sphdrp {
@@ -59,6 +62,11 @@ std::string invalid_input::render(Spelling spelling) const {
 std::string message_of(const std::exception& e, Spelling spelling) {
   if (const auto* bad = dynamic_cast<const invalid_input*>(&e)) return bad->render(spelling);
   return spell_references(e.what(), spelling);
+}
+
+void require_finite_positive(const std::string& parameter, double value) {
+  if (!std::isfinite(value) || !(value > 0.0))
+    throw invalid_input(parameter, fmt::format("{} must be finite and > 0", value));
 }
 
 }  // namespace sphdrp

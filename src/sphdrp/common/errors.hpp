@@ -50,6 +50,9 @@ class invalid_input : public std::invalid_argument {
   std::string detail_;
 };
 
+/// Throws invalid_input(parameter, "<value> must be finite and > 0") unless value is finite and > 0.
+void require_finite_positive(const std::string& parameter, double value);
+
 /// A computation that could not be carried out on valid input: an optimiser that failed, a
 /// root finder that did not converge, memory exhausted in a step the checks could not foresee.
 class computation_error : public std::runtime_error {

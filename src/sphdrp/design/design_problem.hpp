@@ -17,8 +17,6 @@
 
 namespace sphdrp::design::detail {
 
-[[nodiscard]] inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
 /// Neighbours of one distance, only the half with a positive leading coordinate: the partner
 /// -o has weight -w and contributes the same sin term, hence the factor 2 in every sum.
 struct Group {

@@ -281,8 +281,7 @@ std::string to_string(Criterion c) {
 }
 
 void validate(const DeviationSettings& s) {
-  if (!(s.tol > 0.0) || !std::isfinite(s.tol))
-    throw invalid_input("tol", fmt::format("{} must be finite and > 0", s.tol));
+  require_finite_positive("tol", s.tol);
   if (!(s.kdx_max > 0.0) || !(s.kdx_max <= pi))
     throw invalid_input("kdx_max", fmt::format("{} must be in (0, pi]", s.kdx_max));
 }

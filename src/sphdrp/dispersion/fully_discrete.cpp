@@ -17,7 +17,7 @@ namespace sphdrp {
 namespace {
 
 void check(double cfl, double kdx) {
-  if (!(cfl > 0.0) || !std::isfinite(cfl)) throw invalid_input("cfl", fmt::format("{} must be finite and > 0", cfl));
+  require_finite_positive("cfl", cfl);
   if (!(kdx > 0.0) || !(kdx <= pi + 1e-12)) throw invalid_input("kdx", fmt::format("{} must be in (0, pi]", kdx));
 }
 
@@ -89,7 +89,7 @@ double inverse_discrete_phase(Integrator integrator, double theta) {
 
 DeviatingPoint fully_discrete_deviating_point(const ModifiedWavenumber& mw, Integrator integrator, double cfl,
                                               double tol, double kdx_max) {
-  if (!(tol > 0.0) || !std::isfinite(tol)) throw invalid_input("tol", fmt::format("{} must be finite and > 0", tol));
+  require_finite_positive("tol", tol);
   check(cfl, kdx_max);
   auto c = [&](double x) { return fully_discrete_point(mw, integrator, cfl, x).phase_velocity - 1.0; };
   DeviatingPoint out;
@@ -156,7 +156,7 @@ DirectionalMinimum fully_discrete_deviating_point_all_directions(const GradientO
 
 double fully_discrete_reach(const ModifiedWavenumber& mw, Integrator integrator, double cfl, double tol,
                             double kdx_max) {
-  if (!(tol > 0.0) || !std::isfinite(tol)) throw invalid_input("tol", fmt::format("{} must be finite and > 0", tol));
+  require_finite_positive("tol", tol);
   check(cfl, kdx_max);
   auto g = [&](double x) { return x * std::abs(fully_discrete_point(mw, integrator, cfl, x).phase_velocity - 1.0); };
   constexpr double h_max = 1e-3;

@@ -26,7 +26,7 @@ Vec3 GradientOperator::weight_sum() const {
 
 GradientOperator sph_gradient(const Kernel& kernel, double q, const Lattice& lattice,
                               const std::vector<Offset>* neighbours) {
-  if (!(q > 0.0) || !std::isfinite(q)) throw invalid_input("q", fmt::format("{} must be finite and > 0", q));
+  require_finite_positive("q", q);
   const int dim = lattice.dim();
   if (!kernel.supports_dim(dim))
     throw invalid_input("kernel", fmt::format("'{}' is not defined in {}D", kernel.name(), dim));

@@ -10,6 +10,7 @@
 // same symbol as the plain form.
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ namespace sphdrp {
 
 using Vec3 = std::array<double, 3>;
 using Mat3 = std::array<Vec3, 3>;
+
+[[nodiscard]] inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+[[nodiscard]] inline double norm(const Vec3& v) { return std::sqrt(dot(v, v)); }
 
 enum class Correction { none, first_moment };
 

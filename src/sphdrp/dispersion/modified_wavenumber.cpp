@@ -28,8 +28,6 @@ double sinc_derivative(double u) {
   }
   return (u * std::cos(u) - std::sin(u)) / (u * u);
 }
-double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 }  // namespace
 

@@ -103,12 +103,10 @@ std::vector<double> axis_coefficients(const AxisSeries& a, const Kernel& kernel,
 }  // namespace
 
 std::vector<double> sweep_grid(double q_min, double q_max, double q_step) {
-  if (!std::isfinite(q_min) || !(q_min > 0.0))
-    throw invalid_input("q_min", fmt::format("{} must be finite and > 0", q_min));
+  require_finite_positive("q_min", q_min);
   if (!std::isfinite(q_max) || !(q_max >= q_min))
     throw invalid_input("q_max", fmt::format("{} must be finite and >= `q_min` {}", q_max, q_min));
-  if (!std::isfinite(q_step) || !(q_step > 0.0))
-    throw invalid_input("q_step", fmt::format("{} must be finite and > 0", q_step));
+  require_finite_positive("q_step", q_step);
   const double count = std::floor((q_max - q_min) / q_step + 1e-9) + 1.0;
   if (count > 1e7)
     throw invalid_input(

@@ -11,6 +11,10 @@ namespace sphdrp {
 
 enum class LatticeKind { line, square, hex, cubic };
 
+/// Every lattice kind, in the order of the enumeration.
+inline constexpr std::array<LatticeKind, 4> all_lattice_kinds{LatticeKind::line, LatticeKind::square, LatticeKind::hex,
+                                                              LatticeKind::cubic};
+
 /// A neighbour of the particle at the origin: offset x_j - x_i (units of dx) and its length.
 struct Offset {
   std::array<double, 3> x{};
