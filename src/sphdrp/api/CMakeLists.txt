@@ -7,6 +7,8 @@ add_library(sphdrp_api
   output.cpp
   document.cpp
   paper.cpp
+  paper_report.cpp
+  paper_results.cpp
   plan.cpp
   stability.cpp
 )

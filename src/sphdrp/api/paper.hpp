@@ -9,7 +9,8 @@
 //             Figure 4's claims (k*dx = 0 on (0.5, 1] and [1.89, 2], decreasing peaks, peaks near
 //             1.02, 2.02, 3.02, 4.02) checked.
 // Every number comes from sphdrp::api (curve, kstar, run_sweep), and every statement carries
-// the `sphdrp ...` command that reproduces it.
+// the `sphdrp ...` command that reproduces it. paper_results.hpp holds the numbers as typed
+// values (paper_results()) and the renderer of the files (render_paper()).
 
 #include <string>
 #include <utility>
@@ -37,7 +38,8 @@ struct PaperOutput {
   Json values;  ///< the contents of paper_values.json
 };
 
-/// Computes every figure and value. Throws std::invalid_argument for bad settings.
+/// Computes every figure and value: render_paper(paper_results(req), command_line). Throws
+/// sphdrp::invalid_input for bad settings.
 [[nodiscard]] PaperOutput paper(const PaperRequest& req, const std::string& command_line);
 
 /// The options of `sphdrp paper` (fields.hpp).
