@@ -26,6 +26,21 @@ KstarRequest kstar_request(const PaperSetting& s) {
   return r;
 }
 
+PaperRangeStats paper_range_stats(const std::vector<SweepPoint>& pts, double lo, bool lo_open, double hi) {
+  PaperRangeStats s;
+  for (const SweepPoint& p : pts) {
+    const bool in = (lo_open ? p.q > lo + 1e-9 : p.q >= lo - 1e-9) && p.q <= hi + 1e-9;
+    if (!in) continue;
+    ++s.points;
+    if (p.point.kstar_dx == 0.0) ++s.zeros;
+    if (p.point.kstar_dx < s.min_kstar_dx) {
+      s.min_kstar_dx = p.point.kstar_dx;
+      s.q_at_min = p.q;
+    }
+  }
+  return s;
+}
+
 namespace {
 
 void validate(const PaperRequest& req) {
@@ -100,22 +115,6 @@ std::vector<PaperQRun> runs(const std::vector<SweepPoint>& pts, Pred pred) {
 
 bool zero(const SweepPoint& p) { return p.point.kstar_dx == 0.0; }
 
-/// k*dx over the points with q in (lo, hi] (lo_open) or [lo, hi], with 1e-9 slack.
-PaperRangeStats range_stats(const std::vector<SweepPoint>& pts, double lo, bool lo_open, double hi) {
-  PaperRangeStats s;
-  for (const SweepPoint& p : pts) {
-    const bool in = (lo_open ? p.q > lo + 1e-9 : p.q >= lo - 1e-9) && p.q <= hi + 1e-9;
-    if (!in) continue;
-    ++s.points;
-    if (zero(p)) ++s.zeros;
-    if (p.point.kstar_dx < s.min_kstar_dx) {
-      s.min_kstar_dx = p.point.kstar_dx;
-      s.q_at_min = p.q;
-    }
-  }
-  return s;
-}
-
 const SweepPoint& nearest_point(const std::vector<SweepPoint>& pts, double q) {
   if (pts.empty()) throw invalid_input("q_step", "the sweep has no point with a neighbour");
   return *std::min_element(pts.begin(), pts.end(), [q](const SweepPoint& a, const SweepPoint& b) {
@@ -152,15 +151,16 @@ PaperFigure4Lattice figure4_lattice(const PaperRequest& req, const std::string& 
   f.lattice = lattice;
   f.abs = run_sweep(s);
   s.criterion = "phase";
-  f.phase_zero_runs = runs(run_sweep(s).result.points, zero);
+  f.phase = run_sweep(s);
+  f.phase_zero_runs = runs(f.phase.result.points, zero);
 
   const auto& pts = f.abs.result.points;
   f.local_maxima = find_peaks(pts, 1e-4);
   f.peaks_decreasing = strictly_decreasing(f.abs.result.peaks);
   for (double t : {1.02, 2.02, 3.02, 4.02}) f.near_paper_q.push_back(near_target(pts, f.local_maxima, t));
   f.abs_zero_runs = runs(pts, zero);
-  f.abs_low = range_stats(pts, 0.5, true, 1.0);
-  f.abs_mid = range_stats(pts, 1.89, false, 2.0);
+  f.abs_low = paper_range_stats(pts, 0.5, true, 1.0);
+  f.abs_mid = paper_range_stats(pts, 1.89, false, 2.0);
   f.abs_below_0_05_runs = runs(pts, [](const SweepPoint& p) { return p.point.kstar_dx < 0.05; });
   return f;
 }

@@ -75,6 +75,9 @@ struct PaperRangeStats {
   int points = 0;  ///< points in the range
 };
 
+/// k*dx over the points with q in (lo, hi] (lo_open) or [lo, hi], with 1e-9 slack in q.
+[[nodiscard]] PaperRangeStats paper_range_stats(const std::vector<SweepPoint>& pts, double lo, bool lo_open, double hi);
+
 /// The local maximum of k*dx(q) nearest to a q the paper names.
 struct PaperNearestMaximum {
   double q = 0.0;
@@ -100,6 +103,7 @@ struct PaperFigure4Lattice {
   PaperRangeStats abs_low;               ///< q in (0.5, 1]
   PaperRangeStats abs_mid;               ///< q in [1.89, 2]
   std::vector<PaperQRun> abs_below_0_05_runs;
+  SweepOutput phase;                       ///< the same sweep under the phase criterion
   std::vector<PaperQRun> phase_zero_runs;  ///< k*dx = 0 under the phase criterion
 };
 
