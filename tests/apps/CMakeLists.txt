@@ -1,6 +1,8 @@
-# sphdrp::api documents (rendering, round-trip numbers) without the binary.
+# sphdrp::api documents (rendering, round-trip numbers) and the paper's typed results, without
+# the binary.
 sphdrp_test_sources(api
   document_test.cpp
+  paper_results_test.cpp
 )
 
 # Tests of the `sphdrp` command line: the binary is run through SPHDRP_CLI and its output
