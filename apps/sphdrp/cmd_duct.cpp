@@ -25,6 +25,7 @@ namespace api = sphdrp::api;
 
 void run(const sphdrp::cli::FieldOptions& fields) {
   const ac::DuctConfig c = ac::resolve_config(fields.given());
+  sphdrp::cli::print_warnings("duct", c.warnings);  // a kernel file run off its design (also in summary.json)
   api::check_output_directory(c.out);
   const bool tty = ::isatty(fileno(stderr)) != 0;
   api::DuctProgress progress;

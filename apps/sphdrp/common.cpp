@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <filesystem>
 
 namespace sphdrp::cli {
@@ -64,6 +65,10 @@ void add_output_options(CLI::App& sub, OutputOptions& o) {
 
 void emit(const api::Document& doc, const OutputOptions& o) {
   write_output(api::render(doc, api::parse_format(o.format)), o.out);
+}
+
+void print_warnings(const std::string& command, const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) std::fputs(fmt::format("{}: warning: {}\n", command, w).c_str(), stderr);
 }
 
 std::string conventions_help() {

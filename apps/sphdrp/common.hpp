@@ -41,6 +41,9 @@ void emit(const api::Document& doc, const OutputOptions& options);
 using api::write_files_atomically;
 using api::write_output;
 
+/// Prints each warning as one line "<command>: warning: <line>" on stderr.
+void print_warnings(const std::string& command, const std::vector<std::string>& warnings);
+
 /// The help text's shared description of the conventions.
 [[nodiscard]] std::string conventions_help();
 
@@ -59,7 +62,9 @@ CLI::App* add_document_command(CLI::App& parent, const std::string& name, const 
   sub->callback([state, &table, run] {
     Req req{};
     table.apply(req, state->fields.given());
-    emit(run(req, command_line()), state->out);
+    const api::Document doc = run(req, command_line());
+    print_warnings(table.command, doc.warnings);
+    emit(doc, state->out);
   });
   return sub;
 }

@@ -37,6 +37,14 @@ struct Command {
 
 std::string provenance(const std::string& python_name) { return "python: sphdrp." + python_name + "(...)"; }
 
+/// The library's warnings as warnings.warn(line, UserWarning), attributed to the caller of the
+/// sphdrp function (stacklevel 2: past the function _api.py makes). A filter that turns them into
+/// errors raises.
+void warn(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings)
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 2) != 0) throw py::error_already_set();
+}
+
 template <class Req, class Compute>
 Command document_command(const FieldTable<Req>& table, const std::string& python_name, Compute compute) {
   return Command{table.infos(), [&table, python_name, compute](const Given& given) -> py::object {
@@ -47,6 +55,7 @@ Command document_command(const FieldTable<Req>& table, const std::string& python
                      py::gil_scoped_release release;
                      doc = compute(req, provenance(python_name));
                    }
+                   warn(doc.warnings);
                    return to_python(doc);
                  }};
 }
@@ -115,6 +124,7 @@ const std::map<std::string, Command>& commands() {
                       }});
     m.emplace("duct", Command{acoustics::duct_fields().infos(), [](const Given& given) -> py::object {
                                 acoustics::DuctConfig c = acoustics::resolve_config(given);
+                                warn(c.warnings);  // before the run (also in summary.json)
                                 std::optional<api::DuctRun> r;
                                 {
                                   py::gil_scoped_release release;

@@ -47,6 +47,10 @@ void bind_kernel(py::module_& m) {
       .def_property_readonly("source", &Kernel::source)
       .def_property_readonly("design_q", &Kernel::design_q)
       .def_property_readonly("design_lattice", &Kernel::design_lattice)
+      .def_property_readonly("design_integrator", &Kernel::design_integrator,
+                             "A fully discrete design's time integrator (leapfrog, rk4); None otherwise.")
+      .def_property_readonly("design_cfl", &Kernel::design_cfl,
+                             "A fully discrete design's Courant number C = c0 dt/dx; None otherwise.")
       .def("supports_dim", &Kernel::supports_dim, py::arg("dim"))
       .def("sigma", &Kernel::sigma, py::arg("dim"), "sigma_d in W = sigma_d/h^d w(r/h)")
       .def("sigma_text", &Kernel::sigma_text, py::arg("dim"))

@@ -12,5 +12,6 @@ if(TARGET sphdrp_cli_tests)
     cli_test.cpp
     stability_plan_api_test.cpp
     fields_test.cpp
+    kernel_design_test.cpp
   )
 endif()

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/kernels/kernel.hpp"
 
 namespace sphdrp::acoustics {
 namespace {
@@ -160,15 +161,21 @@ const FieldTable<DuctConfig>& duct_fields() {
         [](const C&) { return FieldJson(nullptr); }));
     add(
         {.name = "kernel",
-         .help = "built-in kernel name or kernel file (.json)",
+         .help = "built-in kernel name or kernel file (.json); a file runs as designed (its q and, if fully discrete, "
+                 "its integrator and dt = C dx / c0) unless `q`, `integrator` or `dt` is given, which then warns (also "
+                 "in summary.json); refused unless designed for the square lattice",
          .range = "a built-in name or a kernel file"},
         [](auto& c) -> auto& { return c.kernel; });
     add(
-        {.name = "q", .help = "h/dx", .range = "> 0"}, [](auto& c) -> auto& { return c.q; });
+        {.name = "q", .help = "h/dx", .range = "> 0", .default_note = "1.02, or a kernel file's design q"},
+        [](auto& c) -> auto& { return c.q; });
     add(
         {.name = "dx", .help = "particle spacing dx = dy (m)", .range = "> 0"}, [](auto& c) -> auto& { return c.dx; });
     add(
-        {.name = "dt", .help = "time step (s); refused above the computed stability limit", .range = "> 0"},
+        {.name = "dt",
+         .help = "time step (s); refused above the computed stability limit",
+         .range = "> 0",
+         .default_note = "4.4e-5, or C dx / c0 with the C of a fully discrete kernel file"},
         [](auto& c) -> auto& { return c.dt; });
     add_custom(
         {.name = "integrator",
@@ -176,7 +183,8 @@ const FieldTable<DuctConfig>& duct_fields() {
          .help = "time integrator: leapfrog (staggered) | rk4",
          .range = "leapfrog, rk4",
          .choices = {"leapfrog", "rk4"},
-         .default_value = "leapfrog"},
+         .default_value = "leapfrog",
+         .default_note = "leapfrog, or a fully discrete kernel file's integrator"},
         [](C& c, const Value& v) { c.integrator = parse_integrator(detail::to_text(v, {.name = "integrator"})); },
         [](const C& c) { return FieldJson(to_string(c.integrator)); });
     add(
@@ -353,7 +361,7 @@ Value toml_value(const toml::node& n, const FieldInfo& f) {
 
 }  // namespace
 
-void apply_toml_text(DuctConfig& c, std::string_view text, std::string_view source_name) {
+std::vector<std::string> apply_toml_text(DuctConfig& c, std::string_view text, std::string_view source_name) {
   toml::table tbl;
   try {
     tbl = toml::parse(text, source_name);
@@ -362,6 +370,7 @@ void apply_toml_text(DuctConfig& c, std::string_view text, std::string_view sour
                                               e.source().begin.column, e.description()));
   }
   const auto& table = duct_fields();
+  std::vector<std::string> set;
   for (auto&& [k, node] : tbl) {
     const std::string key(k.str());
     const auto where =
@@ -381,10 +390,12 @@ void apply_toml_text(DuctConfig& c, std::string_view text, std::string_view sour
     } catch (const std::invalid_argument& e) {  // a parser that names no parameter
       throw invalid_input("config", fmt::format("{}: {}", where, message_of(e, Spelling::toml)));
     }
+    set.push_back(field->info.name);
   }
+  return set;
 }
 
-void apply_toml_file(DuctConfig& c, const std::filesystem::path& path) {
+std::vector<std::string> apply_toml_file(DuctConfig& c, const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw invalid_input("config", fmt::format("'{}' is not a regular file", path.string()));
@@ -395,14 +406,48 @@ void apply_toml_file(DuctConfig& c, const std::filesystem::path& path) {
   if (!in) throw invalid_input("config", fmt::format("cannot read '{}'", path.string()));
   std::stringstream ss;
   ss << in.rdbuf();
-  apply_toml_text(c, ss.str(), path.string());
+  return apply_toml_text(c, ss.str(), path.string());
+}
+
+void apply_kernel_design(DuctConfig& c, const std::vector<std::string>& given) {
+  const Kernel k = resolve_kernel(c.kernel);
+  if (!k.design_q() || !k.design_lattice()) return;  // a built-in kernel
+  require_design_lattice(k, c.kernel, "square", "the duct");
+  auto was_given = [&](const char* name) { return std::find(given.begin(), given.end(), name) != given.end(); };
+  KernelFileDesign d{c.kernel, *k.design_q(), *k.design_lattice(), k.design_integrator(), k.design_cfl()};
+  if (!was_given("q"))
+    c.q = d.q;
+  else if (differs_from_design(c.q, d.q))
+    c.warnings.push_back(off_design_warning("q", fmt::format("{}", c.q), fmt::format("{}", d.q), d.file));
+  if (d.integrator) {
+    const Integrator designed = parse_integrator(*d.integrator);
+    if (!was_given("integrator"))
+      c.integrator = designed;
+    else if (c.integrator != designed)
+      c.warnings.push_back(off_design_warning("integrator", to_string(c.integrator), *d.integrator, d.file));
+  }
+  // dt = C dx / c0 (when dx and c0 are valid: otherwise validate() names them).
+  const bool scales_valid = c.dx > 0.0 && std::isfinite(c.dx) && c.c0 > 0.0 && std::isfinite(c.c0);
+  if (d.cfl && scales_valid) {
+    if (!was_given("dt")) {
+      c.dt = *d.cfl * c.dx / c.c0;
+    } else if (const double used = c.c0 * c.dt / c.dx; std::abs(used / *d.cfl - 1.0) > 1e-6) {
+      c.warnings.push_back(
+          off_design_warning("c0 dt/dx", fmt::format("{:.6g}", used), fmt::format("{}", *d.cfl), d.file));
+    }
+  }
+  c.design = std::move(d);
 }
 
 DuctConfig resolve_config(const Given& given) {
-  DuctConfig c;  // defaults, then the config file, then the values given
+  DuctConfig c;  // defaults, then the config file, then the values given, then the kernel file's design
+  std::vector<std::string> set;
   for (const auto& [name, value] : given)
-    if (name == "config") apply_toml_file(c, detail::to_text(value, {.name = "config"}));
+    if (name == "config") set = apply_toml_file(c, detail::to_text(value, {.name = "config"}));
   duct_fields().apply(c, given);
+  for (const auto& [name, value] : given) set.push_back(name);
+  validate(c);  // the values given first, as named; then what the kernel file changes
+  apply_kernel_design(c, set);
   validate(c);
   return c;
 }

@@ -57,6 +57,15 @@ struct ProbePosition {
 /// Parses "X,Y" (metres). Throws invalid_input on parameter "probe".
 [[nodiscard]] ProbePosition parse_probe(std::string_view text);
 
+/// What a kernel file was designed for (kernel_file.hpp), as resolve_config read it.
+struct KernelFileDesign {
+  std::string file;                       ///< the `kernel` value
+  double q = 0.0;                         ///< design.q
+  std::string lattice;                    ///< design.lattice (square: others are refused)
+  std::optional<std::string> integrator;  ///< objective.integrator of a fully discrete design
+  std::optional<double> cfl;              ///< objective.cfl: its C = c0 dt/dx
+};
+
 struct DuctConfig {
   std::string kernel = "cubic";  ///< built-in name or kernel file (resolve_kernel)
   double q = 1.02;               ///< h / dx
@@ -89,6 +98,11 @@ struct DuctConfig {
   std::optional<double> t0;   ///< source delay (s); default 4.5 / B
   XBoundary x_boundary = XBoundary::duct;
   YBoundary y_boundary = YBoundary::walls;
+  /// Set by resolve_config for a kernel file (summary.json "design").
+  std::optional<KernelFileDesign> design;
+  /// One line each: an explicit q, integrator or dt other than the kernel file's design
+  /// (resolve_config; the CLI prints them, Python warns, summary.json "warnings").
+  std::vector<std::string> warnings;
 
   [[nodiscard]] double source_delay() const { return t0.value_or(4.5 / bandwidth); }
   /// The pulse's spectrum exp(-omega^2 / 4 B^2) at the step's Nyquist frequency omega = pi/dt,
@@ -123,15 +137,25 @@ void validate(const DuctConfig& config);
 [[nodiscard]] std::vector<std::string> config_keys();
 
 /// Defaults, then the config file (field "config", when given), then every other value given;
-/// then validate(). The one path from options to a configuration (CLI and Python).
+/// then the kernel file's design (apply_kernel_design); then validate(). The one path from
+/// options to a configuration (CLI and Python).
 [[nodiscard]] DuctConfig resolve_config(const Given& given);
+
+/// A kernel file runs as designed: refused (invalid_input on "kernel") unless designed for the
+/// square lattice; then, of the fields not in `given` (names set by the config file or the
+/// options), q becomes the design q and, for a fully discrete design, integrator its integrator
+/// and dt = C dx / c0 with its C. A given value that differs adds one line to config.warnings.
+/// Records config.design. A built-in kernel changes nothing.
+void apply_kernel_design(DuctConfig& config, const std::vector<std::string>& given);
 
 /// Applies a TOML file's keys onto `config`. Every error is an invalid_input on parameter
 /// "config" whose detail names the file, line, column and key ("duct.toml:3:1: key 'q': must be
 /// a number"). `probe` is [x, y], an array of [x, y] pairs, "x,y" or an array of "x,y" strings.
 /// Only regular files up to 1 MiB are read (a FIFO or device is refused, not waited on).
-void apply_toml_file(DuctConfig& config, const std::filesystem::path& path);
+/// Returns the names of the fields it set ("pml_alpha").
+std::vector<std::string> apply_toml_file(DuctConfig& config, const std::filesystem::path& path);
 /// The same for TOML text (tests).
-void apply_toml_text(DuctConfig& config, std::string_view text, std::string_view source_name = "config");
+std::vector<std::string> apply_toml_text(DuctConfig& config, std::string_view text,
+                                         std::string_view source_name = "config");
 
 }  // namespace sphdrp::acoustics

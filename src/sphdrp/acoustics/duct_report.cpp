@@ -126,6 +126,13 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
       in[it.key()] = json::parse(it.value().dump());
   in["t_end"] = c.effective_t_end();
   j["inputs"] = in;
+  if (c.design) {  // a kernel file: what it was designed for, and where this run departs from it
+    json d = {{"file", c.design->file}, {"q", c.design->q}, {"lattice", c.design->lattice}};
+    if (c.design->integrator) d["integrator"] = *c.design->integrator;
+    if (c.design->cfl) d["cfl"] = *c.design->cfl;
+    j["design"] = d;
+  }
+  if (c.design || !c.warnings.empty()) j["warnings"] = c.warnings;
   j["conventions"] = {
       {"lattice", "2D square, dx = dy, particle volume V_j = dx^2, particles fixed"},
       {"q", "h / dx"},

@@ -61,6 +61,40 @@ Lattice resolve_lattice(std::optional<int> dim, const std::optional<std::string>
   return Lattice(default_lattice(dim.value_or(2)));
 }
 
+Lattice resolve_lattice(std::optional<int> dim, const std::optional<std::string>& lattice, const Kernel& kernel,
+                        const std::string& file, std::optional<std::string>* warning) {
+  const auto design = kernel.design_lattice();
+  if (!design) return resolve_lattice(dim, lattice);
+  const Lattice own = resolve_lattice(std::nullopt, design);
+  const Lattice used = !lattice && (!dim || *dim == own.dim()) ? own : resolve_lattice(dim, lattice);
+  if (used.kind() != own.kind() && warning != nullptr)
+    *warning = off_design_warning("lattice", used.name(), own.name(), file);
+  return used;
+}
+
+Json design_json(const Kernel& kernel, const std::string& file) {
+  if (!kernel.design_q() || !kernel.design_lattice()) return nullptr;
+  Json d = Json::object();
+  d["file"] = file;
+  d["q"] = *kernel.design_q();
+  d["lattice"] = *kernel.design_lattice();
+  if (kernel.design_integrator()) d["integrator"] = *kernel.design_integrator();
+  if (kernel.design_cfl()) d["cfl"] = *kernel.design_cfl();
+  return d;
+}
+
+void add_design(Document& doc, const Json& design, const std::vector<std::string>& warnings) {
+  if (!design.is_null()) doc.metadata["design"] = design;
+  for (const std::string& w : warnings) add_warning(doc, w);
+}
+
+std::vector<std::string> ResolvedOperator::warnings() const {
+  std::vector<std::string> out;
+  if (lattice_warning) out.push_back(*lattice_warning);
+  if (q_warning) out.push_back(*q_warning);
+  return out;
+}
+
 Json ResolvedOperator::fields() const {
   Json f = Json::object();
   f[source_kind] = name;
@@ -101,10 +135,8 @@ ResolvedOperator resolve(const OperatorRequest& req) {
   std::optional<Kernel> kernel;
   if (req.stencil.empty()) {
     kernel = resolve_kernel(req.kernel.empty() ? std::string("cubic") : req.kernel);
-    if (!req.lattice && !req.dim && kernel->design_lattice())
-      r.lattice = resolve_lattice(std::nullopt, kernel->design_lattice());
-    else
-      r.lattice = resolve_lattice(req.dim, req.lattice);
+    r.lattice = resolve_lattice(req.dim, req.lattice, *kernel, req.kernel, &r.lattice_warning);
+    r.design = design_json(*kernel, req.kernel);
   } else {
     r.lattice = resolve_lattice(req.dim, req.lattice);
   }
@@ -133,6 +165,9 @@ ResolvedOperator resolve(const OperatorRequest& req) {
       throw invalid_input(
           "q", fmt::format("required for the built-in kernel '{}'; valid: finite q = h/dx > 0", kernel->name()));
     if (!std::isfinite(q) || !(q > 0.0)) throw invalid_input("q", fmt::format("{} must be finite and > 0", q));
+    if (req.q && kernel->design_q() && differs_from_design(*req.q, *kernel->design_q()))
+      r.q_warning =
+          off_design_warning("q", fmt::format("{}", *req.q), fmt::format("{}", *kernel->design_q()), req.kernel);
     r.source_kind = "kernel";
     r.name = kernel->name();
     r.q = q;
@@ -189,16 +224,28 @@ Document kernels_document(const std::vector<KernelInfo>& kernels, const std::str
   return doc;
 }
 
+namespace {
+
+// `dim` as given, else a kernel file's design dimension, else 2.
+int eval_dim(const KernelEvalRequest& req, const Kernel& k) {
+  if (req.dim) return *req.dim;
+  if (const auto design = k.design_lattice()) return resolve_lattice(std::nullopt, design).dim();
+  return 2;
+}
+
+}  // namespace
+
 std::vector<KernelSample> kernel_eval(const KernelEvalRequest& req) {
-  if (req.dim < 1 || req.dim > 3) throw invalid_input("dim", fmt::format("{} is outside 1..3", req.dim));
+  if (req.dim && (*req.dim < 1 || *req.dim > 3))
+    throw invalid_input("dim", fmt::format("{} is outside 1..3", *req.dim));
   if (req.at.empty()) throw invalid_input("at", "give at least one q value (comma-separated, finite, >= 0)");
   const Kernel k = resolve_kernel(req.kernel);
-  if (!k.supports_dim(req.dim))
-    throw invalid_input("kernel", fmt::format("'{}' is not defined in {}D", k.name(), req.dim));
+  const int dim = eval_dim(req, k);
+  if (!k.supports_dim(dim)) throw invalid_input("kernel", fmt::format("'{}' is not defined in {}D", k.name(), dim));
   std::vector<KernelSample> out;
   for (double q : req.at) {
     if (!std::isfinite(q) || q < 0.0) throw invalid_input("at", fmt::format("{} must be finite and >= 0", q));
-    out.push_back({q, k.value(q, 1.0, req.dim), k.derivative(q, 1.0, req.dim)});
+    out.push_back({q, k.value(q, 1.0, dim), k.derivative(q, 1.0, dim)});
   }
   return out;
 }
@@ -207,8 +254,10 @@ Document kernel_eval_document(const KernelEvalRequest& req, const std::vector<Ke
                               const std::string& command_line) {
   Document doc;
   doc.metadata = metadata_json(command_line, Json{{"h", "1 (w = sigma_d w(q), dwdq = dW/dr at h = 1)"}});
-  doc.fields["kernel"] = resolve_kernel(req.kernel).name();
-  doc.fields["dim"] = req.dim;
+  const Kernel k = resolve_kernel(req.kernel);
+  doc.fields["kernel"] = k.name();
+  doc.fields["dim"] = eval_dim(req, k);
+  add_design(doc, design_json(k, req.kernel), {});
   doc.table_name = "samples";
   doc.table.columns = {"q", "w", "dwdq"};
   for (const KernelSample& s : samples) doc.table.rows.push_back({s.q, s.w, s.dwdq});
@@ -254,6 +303,7 @@ Document curve_document(const CurveResult& r, const std::string& command_line) {
       command_line, Json{{"form", form_text(r.op.form)},
                          {"correction", sphdrp::to_string(r.op.correction)},
                          {"velocities", "phase_velocity = kbar/k, group_velocity = d kbar/dk, ratios to c0"}});
+  add_design(doc, r.op.design, r.op.warnings());
   doc.fields = r.op.fields();
   doc.fields["small_k_slope"] = r.small_k_slope;
   doc.table_name = "points";
@@ -310,6 +360,7 @@ Document kstar_document(const KstarResult& r, const std::string& command_line) {
   doc.metadata = metadata_json(command_line, Json{{"form", form_text(r.op.form)},
                                                   {"correction", sphdrp::to_string(r.op.correction)},
                                                   {"criterion", criterion_text(r.criterion, r.tol)}});
+  add_design(doc, r.op.design, r.op.warnings());
   Json f = r.op.fields();
   f["theta_deg"] = r.theta_deg;
   if (r.op.lattice.dim() == 3) f["elevation_deg"] = r.elevation_deg;
@@ -349,9 +400,12 @@ SweepOutput run_sweep(const SweepRequest& req) {
   if (req.threads < 0 || req.threads > 1024)
     throw invalid_input("threads", fmt::format("{} is outside 0..1024", req.threads));
   if (req.all_directions && req.theta_deg != 0.0) throw invalid_input("", "`theta` excludes `all_directions`");
-  SweepOutput out{req.kernel, resolve_lattice(req.dim, req.lattice), req, {}, {}, 0.0};
+  (void)resolve_lattice(req.dim, req.lattice);  // the options' own agreement, before the kernel is read
   const Kernel k = resolve_kernel(req.kernel);
-  out.kernel = k.name();
+  std::optional<std::string> lattice_warning;
+  SweepOutput out{k.name(), resolve_lattice(req.dim, req.lattice, k, req.kernel, &lattice_warning), req, {}, {}, 0.0};
+  out.design = design_json(k, req.kernel);
+  if (lattice_warning) out.warnings.push_back(*lattice_warning);
   if (out.lattice.dim() == 1 && req.theta_deg != 0.0)
     throw invalid_input("theta", fmt::format("{} must be 0 on the 1D line", req.theta_deg));
   if (out.lattice.dim() != 3 && req.elevation_deg != 0.0)
@@ -385,6 +439,7 @@ Document sweep_document(const SweepOutput& s, const std::string& command_line) {
                          {"correction", r.correction},
                          {"criterion", criterion_text(parse_criterion(r.criterion), r.tol)},
                          {"neighbours", "particles inside the support radius kappa h, the particle itself excluded"}});
+  add_design(doc, s.design, s.warnings);
   Json& f = doc.fields;
   f["kernel"] = s.kernel;
   f["dim"] = s.lattice.dim();
@@ -433,7 +488,8 @@ FieldInfo kernel_option(std::string default_note) {
   return {.name = "kernel",
           .help =
               "kernel: cubic, quintic, wendland_c2, wendland_c4, wendland_c6, gaussian, cubic_eq4 (the paper's "
-              "literal Eq. 4), or a kernel file *.json",
+              "literal Eq. 4), or a kernel file *.json (run on its design lattice and q; an explicit other `lattice`, "
+              "`dim` or `q` runs with a one-line warning, recorded in the metadata)",
           .range = "a built-in name or a kernel file",
           .default_note = std::move(default_note)};
 }
@@ -491,24 +547,24 @@ FieldInfo all_directions_option(std::string help) {
 
 const FieldTable<KernelEvalRequest>& kernel_eval_fields() {
   using R = KernelEvalRequest;
-  static const FieldTable<R> t{"kernels eval",
-                               "evaluate a normalised kernel at h = 1: columns q, w = sigma_d w(q), dwdq = dW/dr",
-                               {
-                                   bind<R>(
-                                       {.name = "kernel",
-                                        .help = "kernel name or kernel file *.json",
-                                        .range = "a built-in name or a kernel file"},
-                                       [](auto& r) -> auto& { return r.kernel; }),
-                                   bind<R>(
-                                       {.name = "dim", .help = "dimension", .range = "an integer in 1..3"},
-                                       [](auto& r) -> auto& { return r.dim; }),
-                                   bind<R>(
-                                       {.name = "at",
-                                        .help = "q values, comma-separated (required)",
-                                        .range = "each finite and >= 0",
-                                        .default_note = "required"},
-                                       [](auto& r) -> auto& { return r.at; }),
-                               }};
+  static const FieldTable<R> t{
+      "kernels eval",
+      "evaluate a normalised kernel at h = 1: columns q, w = sigma_d w(q), dwdq = dW/dr",
+      {
+          bind<R>(
+              {.name = "kernel",
+               .help = "kernel name or kernel file *.json",
+               .range = "a built-in name or a kernel file"},
+              [](auto& r) -> auto& { return r.kernel; }),
+          bind<R>(
+              dim_option("2, or a kernel file's design dimension"), [](auto& r) -> auto& { return r.dim; }),
+          bind<R>(
+              {.name = "at",
+               .help = "q values, comma-separated (required)",
+               .range = "each finite and >= 0",
+               .default_note = "required"},
+              [](auto& r) -> auto& { return r.at; }),
+      }};
   return t;
 }
 

@@ -16,6 +16,7 @@
 #include "sphdrp/common/fields.hpp"
 #include "sphdrp/dispersion/deviating_point.hpp"
 #include "sphdrp/dispersion/sweep.hpp"
+#include "sphdrp/kernels/kernel.hpp"
 
 namespace sphdrp::api {
 
@@ -45,9 +46,17 @@ struct ResolvedOperator {
   double elevation_deg = 0.0;
   Vec3 direction{1.0, 0.0, 0.0};
   int neighbours = 0;  ///< particles (or stencil points) with a nonzero weight
+  /// A kernel file's design (design_json); null for a built-in kernel or a stencil.
+  Json design = nullptr;
+  /// An explicit `lattice` (or `dim`) other than the kernel file's design lattice: one line.
+  std::optional<std::string> lattice_warning;
+  /// An explicit `q` other than the kernel file's design q: one line.
+  std::optional<std::string> q_warning;
 
   /// The selection as JSON fields (kernel|stencil, q, dim, lattice, theta_deg, form, correction).
   [[nodiscard]] Json fields() const;
+  /// lattice_warning and q_warning, those that are set.
+  [[nodiscard]] std::vector<std::string> warnings() const;
 };
 
 /// The option values of a request, in the CLI's option order: --q finite > 0 (when given),
@@ -63,6 +72,22 @@ void check_exclusions(const OperatorRequest& req);
 
 /// Resolves --dim/--lattice: the lattice named, else default_lattice(dim); they must agree.
 [[nodiscard]] Lattice resolve_lattice(std::optional<int> dim, const std::optional<std::string>& lattice);
+
+/// The lattice of a request on `kernel`: as resolve_lattice, except that without `lattice` a
+/// kernel file runs on its design lattice unless `dim` names another dimension. An explicit
+/// lattice (or dim) other than the design's is run, and `warning` (when not null) receives the
+/// one line that says so (off_design_warning naming `file`).
+[[nodiscard]] Lattice resolve_lattice(std::optional<int> dim, const std::optional<std::string>& lattice,
+                                      const Kernel& kernel, const std::string& file,
+                                      std::optional<std::string>* warning);
+
+/// A kernel file's design as JSON: {"file", "q", "lattice"} and, for a fully discrete design,
+/// "integrator" and "cfl" (C = c0 dt/dx); null for a built-in kernel.
+[[nodiscard]] Json design_json(const Kernel& kernel, const std::string& file);
+
+/// Records a kernel file's design in the document's metadata "design" (when not null) and adds
+/// the warnings (add_warning).
+void add_design(Document& doc, const Json& design, const std::vector<std::string>& warnings);
 
 // ---- kernels --------------------------------------------------------------------------------
 
@@ -80,7 +105,7 @@ struct KernelInfo {
 
 struct KernelEvalRequest {
   std::string kernel = "cubic";
-  int dim = 2;
+  std::optional<int> dim;  ///< 1..3; default 2, or a kernel file's design dimension
   std::vector<double> at;  ///< q values >= 0
 };
 struct KernelSample {
@@ -163,8 +188,10 @@ struct SweepOutput {
   Lattice lattice{LatticeKind::square};
   SweepRequest request;
   SweepResult result;
-  std::vector<double> skipped_q;  ///< grid values with no neighbour inside the support (q <= 1/kappa)
-  double q_floor = 0.0;           ///< 1/kappa
+  std::vector<double> skipped_q;      ///< grid values with no neighbour inside the support (q <= 1/kappa)
+  double q_floor = 0.0;               ///< 1/kappa
+  Json design = nullptr;              ///< a kernel file's design (design_json)
+  std::vector<std::string> warnings;  ///< an explicit lattice other than the kernel file's design lattice
 };
 [[nodiscard]] SweepOutput run_sweep(const SweepRequest& req);
 [[nodiscard]] Document sweep_document(const SweepOutput& s, const std::string& command_line);

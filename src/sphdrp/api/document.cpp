@@ -48,6 +48,12 @@ Json metadata_json(const std::string& command_line, const Json& settings) {
   return m;
 }
 
+void add_warning(Document& doc, const std::string& line) {
+  doc.warnings.push_back(line);
+  if (!doc.metadata.contains("warnings")) doc.metadata["warnings"] = Json::array();
+  doc.metadata["warnings"].push_back(line);
+}
+
 namespace {
 
 std::string scalar_text(const Json& v) {

@@ -30,14 +30,21 @@ struct Table {
 ///    header (text);
 ///  - fields: the scalar results and parameters, in order;
 ///  - table (optional, named table_name): the rows of a curve, sweep or listing;
-///  - extra: further JSON-only members (e.g. sweep peaks), also summarised in CSV comments.
+///  - extra: further JSON-only members (e.g. sweep peaks), also summarised in CSV comments;
+///  - warnings: one line each, for the user (a kernel file run off its design, files skipped): the
+///    front ends show them (the CLI on stderr as "<command>: warning: <line>", Python as
+///    warnings.warn(line, UserWarning)); add_warning also records them in metadata "warnings".
 struct Document {
   Json metadata = Json::object();
   Json fields = Json::object();
   std::string table_name;  ///< empty: no table
   Table table;
   Json extra = Json::object();
+  std::vector<std::string> warnings;
 };
+
+/// Appends a one-line warning to doc.warnings and to the array metadata["warnings"].
+void add_warning(Document& doc, const std::string& line);
 
 enum class Format { csv, json, text };
 

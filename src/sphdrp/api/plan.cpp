@@ -139,12 +139,27 @@ void validate_on_duct(const PlanRequest& req, const plan::PlanResult& r, const p
       "within 1.5x, wall ratio within 2x";
 }
 
+// A kernel file of --kernel-dir left out: designed for another lattice than the plan's.
+struct SkippedKernel {
+  std::string file;
+  std::string reason;
+};
+
 // The kernel choices of the enumeration: --kernels (each built-in name with and without the
-// correction, each file at its design q), the files of --kernel-dir, --q on the built-ins,
-// --correction filtering the variants.
-std::vector<plan::KernelChoice> kernel_choices(const PlanRequest& req) {
+// correction, each file at its design q; a file designed for another lattice is refused), the
+// files of --kernel-dir designed for the plan's lattice (the others go to `skipped`), --q on the
+// built-ins, --correction filtering the variants.
+std::vector<plan::KernelChoice> kernel_choices(const PlanRequest& req, const Lattice& lattice,
+                                               std::vector<SkippedKernel>& skipped) {
   std::vector<plan::KernelChoice> out;
   std::vector<std::string> names = req.kernels;
+  for (const std::string& n : req.kernels) {
+    try {
+      require_design_lattice(resolve_kernel(n), n, lattice.name(), "the plan");
+    } catch (const invalid_input& e) {
+      throw invalid_input("kernels", e.detail());
+    }
+  }
   if (!req.kernel_dir.empty()) {
     if (!std::filesystem::is_directory(req.kernel_dir))
       throw invalid_input("kernel_dir", fmt::format("'{}' is not a directory", req.kernel_dir));
@@ -153,7 +168,14 @@ std::vector<plan::KernelChoice> kernel_choices(const PlanRequest& req) {
       if (e.path().extension() == ".json") files.push_back(e.path().string());
     std::sort(files.begin(), files.end());
     if (names.empty()) names = {"cubic", "quintic", "wendland_c2"};
-    names.insert(names.end(), files.begin(), files.end());
+    for (const std::string& f : files) {
+      const auto design = resolve_kernel(f).design_lattice();
+      if (design && *design != lattice.name())
+        skipped.push_back(
+            {f, fmt::format("designed for the {} lattice; the plan's lattice is {}", *design, lattice.name())});
+      else
+        names.push_back(f);
+    }
   }
   for (const std::string& n : names) {
     auto more = plan::choices_for(n);
@@ -249,7 +271,8 @@ Document plan(const PlanRequest& req, const std::string& command_line) {
   if (req.walls) problem.walls = *req.walls;
 
   plan::PlanOptions po;
-  po.kernels = kernel_choices(req);
+  std::vector<SkippedKernel> skipped;
+  po.kernels = kernel_choices(req, lattice, skipped);
   po.integrators.clear();
   for (const std::string& i : req.integrators) po.integrators.push_back(parse_integrator(i));
   if (req.cfl_fractions) po.cfl_fractions = *req.cfl_fractions;
@@ -307,6 +330,18 @@ Document plan(const PlanRequest& req, const std::string& command_line) {
   for (const auto& i : r.infeasible)
     inf.push_back({{"kernel", i.kernel}, {"q", i.q}, {"floor_error", i.floor_error}, {"reason", i.reason}});
   doc.extra["infeasible"] = inf;
+  if (!req.kernel_dir.empty()) {
+    Json sk = Json::array();
+    std::string names;
+    for (const auto& k : skipped) {
+      sk.push_back({{"file", k.file}, {"reason", k.reason}});
+      names += fmt::format("{}{} ({})", names.empty() ? "" : ", ", k.file, k.reason.substr(0, k.reason.find(';')));
+    }
+    doc.extra["skipped_kernels"] = sk;
+    if (!skipped.empty())
+      add_warning(doc, fmt::format("skipped {} kernel file(s) of '{}' designed for another lattice than {}: {}",
+                                   skipped.size(), req.kernel_dir, lattice.name(), names));
+  }
   if (req.validate > 0) validate_on_duct(req, r, po.cost, doc);
   return doc;
 }
@@ -351,13 +386,15 @@ const FieldTable<PlanRequest>& plan_fields() {
     add(
         {.name = "kernels",
          .help = "kernels to enumerate, comma-separated: built-in names (each with and without the first-moment "
-                 "correction) and kernel files *.json (at their design q)",
+                 "correction) and kernel files *.json (at their design q; refused unless designed for the plan's "
+                 "lattice)",
          .range = "built-in names and kernel files",
          .default_note = "cubic, quintic, wendland_c2"},
         [](auto& r) -> auto& { return r.kernels; });
     add(
         {.name = "kernel_dir",
-         .help = "also enumerate every *.json kernel file in this directory",
+         .help = "also enumerate every *.json kernel file in this directory designed for the plan's lattice; "
+                 "the others are skipped and listed (JSON skipped_kernels, one warning line)",
          .range = "a directory",
          .default_note = "none"},
         [](auto& r) -> auto& { return r.kernel_dir; });

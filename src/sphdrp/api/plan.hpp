@@ -14,7 +14,9 @@
 //
 // JSON keys: recommendation, best_builtin (null with builtin_reason), speedup_vs_builtin, front
 // (the table; with validate > 0 the JSON member `front`, and the table becomes `validation`),
-// infeasible. Refuses (std::invalid_argument "--max-phase-error: ...") when no enumerated
+// infeasible; with kernel_dir, skipped_kernels ({file, reason}: the files designed for another
+// lattice than the plan's, also one warning line). A kernel file in `kernels` designed for
+// another lattice is refused. Refuses (std::invalid_argument "--max-phase-error: ...") when no enumerated
 // setting meets E, with the smallest reachable error.
 
 #include <optional>

@@ -74,6 +74,7 @@ Document single(const StabilityRequest& req, const std::string& command_line) {
                                        {"velocities",
                                         "fully discrete phase_velocity = arg(lambda)/(C k dx), group_velocity = "
                                         "d arg(lambda)/dnu * d kbar/dk; semi_* without the integrator; ratios to c0"}});
+  add_design(doc, r.design, r.warnings());
   doc.fields = r.fields();
   add_symbol_fields(doc.fields, rep.symbol);
   Json limits = Json::array();
@@ -139,6 +140,10 @@ Document against_q(const StabilityRequest& req, const std::string& command_line)
       continue;
     }
     if (first) {
+      // The q is swept (no q warning); a lattice other than a kernel file's design is one.
+      std::vector<std::string> warnings;
+      if (r.lattice_warning) warnings.push_back(*r.lattice_warning);
+      add_design(doc, r.design, warnings);
       doc.fields = r.fields();
       doc.fields.erase("q");
       doc.fields.erase("neighbours");  // per q: a table column

@@ -19,7 +19,13 @@ namespace detail {
 
 Kernel make_kernel_for(const DesignProblem& pb, const std::vector<double>& p) {
   std::string name = pb.req.name.empty() ? fmt::format("designed_{}", pb.lattice.name()) : pb.req.name;
-  return make_spline_kernel(SplineKernelInfo{name, "sphdrp design", {pb.dim}, pb.q, pb.lattice.name()},
+  std::optional<std::string> integrator;
+  std::optional<double> cfl;
+  if (pb.req.integrator) {
+    integrator = sphdrp::to_string(*pb.req.integrator);
+    cfl = pb.cfl;
+  }
+  return make_spline_kernel(SplineKernelInfo{name, "sphdrp design", {pb.dim}, pb.q, pb.lattice.name(), integrator, cfl},
                             pb.model->knots(p));
 }
 

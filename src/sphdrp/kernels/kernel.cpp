@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -204,6 +205,23 @@ Kernel resolve_kernel(std::string_view name_or_path) {
   if (looks_like_file || (s.find('/') != std::string::npos && std::filesystem::exists(s, ec)))
     return load_kernel_file(s);
   return builtin_kernel(s);
+}
+
+bool differs_from_design(double given, double design) {
+  return !(std::abs(given - design) <= 1e-12 * std::max(std::abs(given), std::abs(design)));
+}
+
+std::string off_design_warning(std::string_view what, std::string_view given, std::string_view design,
+                               std::string_view file) {
+  return fmt::format("{} = {} differs from {} = {}, the {} the kernel file '{}' was designed for", what, given, what,
+                     design, what, file);
+}
+
+void require_design_lattice(const Kernel& kernel, std::string_view file, std::string_view used, std::string_view user) {
+  const auto design = kernel.design_lattice();
+  if (design && *design != used)
+    throw invalid_input("kernel", fmt::format("'{}' was designed for the {} lattice; {} uses the {} lattice", file,
+                                              *design, user, used));
 }
 
 }  // namespace sphdrp

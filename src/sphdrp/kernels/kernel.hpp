@@ -43,6 +43,10 @@ class KernelShape {
   [[nodiscard]] virtual std::optional<double> design_q() const { return std::nullopt; }
   /// The lattice a designed kernel was optimised for; empty for built-in kernels.
   [[nodiscard]] virtual std::optional<std::string> design_lattice() const { return std::nullopt; }
+  /// A fully discrete design's time integrator ("leapfrog", "rk4"); empty otherwise.
+  [[nodiscard]] virtual std::optional<std::string> design_integrator() const { return std::nullopt; }
+  /// A fully discrete design's Courant number C = c0 dt/dx; empty otherwise.
+  [[nodiscard]] virtual std::optional<double> design_cfl() const { return std::nullopt; }
 };
 
 /// A smoothing kernel: a cheap, immutable value.
@@ -58,6 +62,8 @@ class Kernel {
   [[nodiscard]] std::string sigma_text(int dim) const { return shape_->sigma_text(dim); }
   [[nodiscard]] std::optional<double> design_q() const { return shape_->design_q(); }
   [[nodiscard]] std::optional<std::string> design_lattice() const { return shape_->design_lattice(); }
+  [[nodiscard]] std::optional<std::string> design_integrator() const { return shape_->design_integrator(); }
+  [[nodiscard]] std::optional<double> design_cfl() const { return shape_->design_cfl(); }
 
   /// Shape w(q) and its derivative (unnormalised).
   [[nodiscard]] double w(double q, int dim) const { return shape_->w(q, dim); }
@@ -86,5 +92,23 @@ class Kernel {
 /// A built-in kernel by name, or a kernel file (a name ending in ".json" or an existing path).
 /// Throws sphdrp::invalid_input on "kernel" (unknown name, bad file).
 [[nodiscard]] Kernel resolve_kernel(std::string_view name_or_path);
+
+// ---- a kernel file run as designed ----------------------------------------------------------
+// Every front end defaults to what a kernel file was designed for (its lattice, q and, for a fully
+// discrete design, integrator and C); a value given explicitly that differs runs with one warning
+// line, the same in every command and in Python.
+
+/// Whether an explicit value departs from the design's (relative difference above 1e-12).
+[[nodiscard]] bool differs_from_design(double given, double design);
+
+/// The one-line warning "<what> = <given> differs from <what> = <design>, the <what> the kernel
+/// file '<file>' was designed for".
+[[nodiscard]] std::string off_design_warning(std::string_view what, std::string_view given, std::string_view design,
+                                             std::string_view file);
+
+/// Refuses a kernel file designed for another lattice than `used` (a built-in kernel passes):
+/// throws invalid_input on "kernel" with "'<file>' was designed for the <design> lattice; <user> uses
+/// the <used> lattice".
+void require_design_lattice(const Kernel& kernel, std::string_view file, std::string_view used, std::string_view user);
 
 }  // namespace sphdrp

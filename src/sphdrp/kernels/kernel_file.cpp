@@ -328,7 +328,9 @@ std::string to_json(const KernelFile& f) {
 Kernel make_kernel(const KernelFile& f) {
   std::string source = f.description.empty() ? "designed kernel file" : f.description;
   if (!f.provenance.command.empty()) source += "; regenerate: " + f.provenance.command;
-  return make_spline_kernel(SplineKernelInfo{f.name, source, f.valid_dims, f.design_q, f.design_lattice}, f.knots);
+  return make_spline_kernel(SplineKernelInfo{f.name, source, f.valid_dims, f.design_q, f.design_lattice,
+                                             f.objective.integrator, f.objective.cfl},
+                            f.knots);
 }
 
 Kernel load_kernel_file(const std::filesystem::path& path) {

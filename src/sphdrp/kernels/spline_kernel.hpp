@@ -71,6 +71,8 @@ struct SplineKernelInfo {
   std::vector<int> valid_dims;  ///< subset of {1, 2, 3}
   std::optional<double> design_q;
   std::optional<std::string> design_lattice;
+  std::optional<std::string> design_integrator = std::nullopt;  ///< fully discrete designs: leapfrog | rk4
+  std::optional<double> design_cfl = std::nullopt;              ///< fully discrete designs: C = c0 dt/dx
 };
 
 /// A kernel shape given by a quintic Hermite spline in q; implements KernelShape.
@@ -92,6 +94,8 @@ class SplineKernelShape final : public KernelShape {
   std::string source() const override { return info_.source; }
   std::optional<double> design_q() const override { return info_.design_q; }
   std::optional<std::string> design_lattice() const override { return info_.design_lattice; }
+  std::optional<std::string> design_integrator() const override { return info_.design_integrator; }
+  std::optional<double> design_cfl() const override { return info_.design_cfl; }
 
   [[nodiscard]] const QuinticHermiteSpline& spline() const { return spline_; }
   [[nodiscard]] const SplineKernelInfo& info() const { return info_; }
