@@ -104,7 +104,7 @@ def test_plan_skips_kernel_files_of_another_lattice(sp, tmp_path):
     kdir.mkdir()
     _as(kdir, SQUARE, "sq.json")
     hexfile = _as(kdir, SQUARE, "hx.json", "hex")
-    with pytest.warns(UserWarning, match=r"skipped 1 kernel file\(s\) .* hx.json"):
+    with pytest.warns(UserWarning, match=r"skipped 1 kernel file\(s\) .*/hx\.json \(designed for the hex lattice\)"):
         p = sp.plan(fmax=1000, distance=17, max_phase_error=0.1, kernels=["cubic"], q=[1.02],
                     kernel_dir=str(kdir))
     assert p["skipped_kernels"] == [{"file": str(hexfile),
