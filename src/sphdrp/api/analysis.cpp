@@ -633,9 +633,11 @@ const FieldTable<SweepRequest>& sweep_fields() {
           bind<R>(
               kernel_option(), [](auto& r) -> auto& { return r.kernel; }),
           bind<R>(
-              dim_option("2, or the dimension of `lattice`"), [](auto& r) -> auto& { return r.dim; }),
+              dim_option("2, or the dimension of `lattice` (a kernel file: its design lattice)"),
+              [](auto& r) -> auto& { return r.dim; }),
           bind<R>(
-              lattice_option("line|square|cubic by `dim`"), [](auto& r) -> auto& { return r.lattice; }),
+              lattice_option("line|square|cubic by `dim` (a kernel file: its design lattice)"),
+              [](auto& r) -> auto& { return r.lattice; }),
           bind<R>(
               theta_option(), [](auto& r) -> auto& { return r.theta_deg; }),
           bind<R>(
