@@ -25,8 +25,8 @@ namespace api = sphdrp::api;
 
 void run(const sphdrp::cli::FieldOptions& fields) {
   const ac::DuctConfig c = ac::resolve_config(fields.given());
-  sphdrp::cli::print_warnings("duct", c.warnings);  // a kernel file run off its design (also in summary.json)
   api::check_output_directory(c.out);
+  sphdrp::cli::print_warnings("duct", c.warnings);  // a kernel file run off its design (also in summary.json)
   const bool tty = ::isatty(fileno(stderr)) != 0;
   api::DuctProgress progress;
   if (!c.quiet) {
