@@ -26,19 +26,11 @@ using sphdrp::test::TempDir;
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string err;
-};
+using sphdrp::test::CliRun;
 
-CliRun duct(const std::string& args, const TempDir& tmp) {
-  const fs::path err = tmp.path / "stderr.txt";
-  const std::string cmd = fmt::format("{} duct {} 2> {}", SPHDRP_CLI, args, err.string());
-  const int rc = std::system(cmd.c_str());
-  CliRun r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.err = slurp(err);
-  return r;
+/// `sphdrp duct <args>` with its standard error captured (stdout as the args redirect it).
+CliRun duct(const std::string& args, const TempDir&) {
+  return sphdrp::test::run_shell(fmt::format("{} duct {}", SPHDRP_CLI, args), false);
 }
 
 const char* small = "--length 1.5 --height 0.06 --quiet";

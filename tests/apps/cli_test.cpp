@@ -23,6 +23,7 @@
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using sphdrp::test::CliRun;
 using sphdrp::test::Contains;
 using sphdrp::test::IsNear;
 using sphdrp::test::slurp;
@@ -31,24 +32,7 @@ using sphdrp::test::TempDir;
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-/// Runs `sphdrp <args>` (args already shell-quoted where needed).
-CliRun run(const std::string& args) {
-  TempDir dir;
-  const fs::path out = dir.path / "stdout", err = dir.path / "stderr";
-  const std::string cmd = fmt::format("'{}' {} > '{}' 2> '{}'", SPHDRP_CLI, args, out.string(), err.string());
-  const int rc = std::system(cmd.c_str());
-  CliRun r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+CliRun run(const std::string& args) { return sphdrp::test::run_cli(args); }
 
 json run_json(const std::string& args) {
   const CliRun r = run(args + " --format json");

@@ -168,24 +168,16 @@ TEST(FieldTables, NegativeSeedIsRefusedNotWrapped) {
   EXPECT_EQ(cli_message([&] { sphdrp::api::design_fields().apply(o, {{"seed", -1LL}}); }).rfind("--seed: '-1'", 0), 0u);
 }
 
-struct CliResult {
-  int status = -1;
-  std::string err;
-};
-
-CliResult run(const std::string& args) {
-  TempDir dir;
-  const fs::path err = dir.path / "err";
-  const std::string cmd = "timeout 20 '" + std::string(SPHDRP_CLI) + "' " + args + " 2> '" + err.string() + "'";
-  const int rc = std::system(cmd.c_str());
-  return CliResult{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(err)};
+/// `sphdrp <args>` with its standard error captured (the args redirect standard output).
+sphdrp::test::CliRun run_stderr(const std::string& args) {
+  return sphdrp::test::run_shell("timeout 20 '" + std::string(SPHDRP_CLI) + "' " + args, false);
 }
 
 TEST(HostileInput, EmptyListItemsAreRefusedNotDropped) {
-  const CliResult r = run("kernels eval --kernel cubic --at 1,,2 > /dev/null");
+  const sphdrp::test::CliRun r = run_stderr("kernels eval --kernel cubic --at 1,,2 > /dev/null");
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err, "sphdrp kernels eval: --at: '' is not a number; valid: each finite and >= 0\n");
-  EXPECT_EQ(run("curve --q 1 --kdx 1, > /dev/null").status, 2);
+  EXPECT_EQ(run_stderr("curve --q 1 --kdx 1, > /dev/null").status, 2);
 }
 
 TEST(HostileInput, AFifoOrADeviceIsRefusedNotWaitedOn) {
@@ -194,7 +186,7 @@ TEST(HostileInput, AFifoOrADeviceIsRefusedNotWaitedOn) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   for (const std::string& args : {"kstar --kernel '" + fifo.string() + "'", std::string("kstar --kernel /dev/zero"),
                                   "duct --config '" + fifo.string() + "'"}) {
-    const CliResult r = run(args + " > /dev/null");
+    const sphdrp::test::CliRun r = run_stderr(args + " > /dev/null");
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;  // 124 would be the timeout: it blocked
     EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
   }
@@ -203,7 +195,7 @@ TEST(HostileInput, AFifoOrADeviceIsRefusedNotWaitedOn) {
 TEST(HostileInput, ANewlineInAnArgumentKeepsTheMetadataOneLine) {
   TempDir dir;
   const fs::path out = dir.path / "a\nb.csv";
-  const CliResult r = run("kstar --kernel cubic --q 1.02 --out '" + out.string() + "'");
+  const sphdrp::test::CliRun r = run_stderr("kstar --kernel cubic --q 1.02 --out '" + out.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string csv = slurp(out);
   std::istringstream lines(csv);
@@ -220,7 +212,7 @@ TEST(HostileInput, ANewlineInAnArgumentKeepsTheMetadataOneLine) {
 }
 
 TEST(HostileInput, AFailedWriteToStandardOutputIsAnError) {
-  const CliResult r = run("kernels > /dev/full");
+  const sphdrp::test::CliRun r = run_stderr("kernels > /dev/full");
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err.rfind("sphdrp kernels: --out: cannot write to standard output", 0), 0u) << r.err;
 }

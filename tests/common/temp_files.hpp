@@ -1,8 +1,11 @@
 #pragma once
-// Temporary directories and whole-file reads for tests that run the command line.
+// Temporary directories, whole-file reads and runs of a command for the tests that run the
+// command line.
 
 #include <stdlib.h>  // mkdtemp
+#include <sys/wait.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -38,5 +41,36 @@ inline std::string slurp(const std::filesystem::path& p) {
   s << in.rdbuf();
   return s.str();
 }
+
+/// What a command run through the shell left: its exit status (-1 when it did not exit, e.g.
+/// killed by a signal), its standard output (when captured) and its standard error.
+struct CliRun {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+/// Runs `command` through the shell with standard error captured, and standard output too
+/// unless capture_stdout is false (then the command's own redirections apply).
+inline CliRun run_shell(const std::string& command, bool capture_stdout = true) {
+  TempDir dir("sphdrp_run");
+  const std::filesystem::path out = dir.path / "stdout", err = dir.path / "stderr";
+  std::string cmd = command;
+  if (capture_stdout) cmd += " > '" + out.string() + "'";
+  cmd += " 2> '" + err.string() + "'";
+  const int rc = std::system(cmd.c_str());
+  CliRun r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  if (capture_stdout) r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+#ifdef SPHDRP_CLI
+/// Runs `sphdrp <args>` (args already shell-quoted where needed).
+inline CliRun run_cli(const std::string& args, bool capture_stdout = true) {
+  return run_shell("'" + std::string(SPHDRP_CLI) + "' " + args, capture_stdout);
+}
+#endif
 
 }  // namespace sphdrp::test

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "design/design_fixtures.hpp"
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/errors.hpp"
 #include "sphdrp/design/objectives.hpp"
@@ -15,12 +16,7 @@
 namespace sphdrp::design::detail {
 namespace {
 
-DesignRequest line_request() {
-  DesignRequest r;
-  r.lattice = LatticeKind::line;
-  r.radius = 3.1;
-  return r;
-}
+using sphdrp::design::test::line_request;
 
 TEST(Measurement, KernelOfTheVariablesHasTheirDerivativesAtTheLatticeDistances) {
   const DesignRequest r = line_request();

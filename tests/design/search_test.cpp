@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "design/design_fixtures.hpp"
 #include "sphdrp/common/errors.hpp"
 #include "sphdrp/design/measurement.hpp"
 #include "sphdrp/design/objectives.hpp"
@@ -13,12 +14,7 @@
 namespace sphdrp::design::detail {
 namespace {
 
-DesignRequest line_request() {
-  DesignRequest r;
-  r.lattice = LatticeKind::line;
-  r.radius = 3.1;
-  return r;
-}
+using sphdrp::design::test::line_request;
 
 const auto now = [] { return std::chrono::steady_clock::now(); };
 
