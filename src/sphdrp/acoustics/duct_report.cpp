@@ -122,7 +122,8 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
   json in = json::object();
   const FieldJson resolved = duct_fields().values(c);
   for (auto it = resolved.begin(); it != resolved.end(); ++it)
-    if (it.key() != "config" && it.key() != "out" && it.key() != "quiet")  // where and how loudly, not what
+    if (it.key() != "config" && it.key() != "out" && it.key() != "quiet" &&
+        it.key() != "overwrite")  // where and how loudly, not what
       in[it.key()] = json::parse(it.value().dump());
   in["t_end"] = c.effective_t_end();
   j["inputs"] = in;
@@ -220,6 +221,13 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
   return j.dump(2) + "\n";
 }
 
+Region vtk_region(const DuctScene& s, std::size_t i) {
+  const int ix = s.column(i);
+  if (ix < s.zone_columns()) return Region::inflow_zone;
+  if (ix >= s.nx() - s.pml_columns()) return Region::pml;
+  return Region::duct;
+}
+
 std::string vtu_snapshot(const DuctSolver& solver) {
   const DuctScene& s = solver.scene();
   const std::size_t n = s.size();
@@ -231,6 +239,15 @@ std::string vtu_snapshot(const DuctSolver& solver) {
   for (std::size_t i = 0; i < n; ++i) out += fmt::format("{:.9g}\n", solver.p()[i]);
   out += "</DataArray>\n<DataArray type=\"Float64\" Name=\"u\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) out += fmt::format("{:.9g} {:.9g} 0\n", solver.u()[i], solver.v()[i]);
+  // region: 0 duct, 1 inflow zone, 2 PML (vtk_region).
+  out += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"region\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out += fmt::format("{}\n", static_cast<int>(vtk_region(s, i)));
+  if (!s.closed()) {
+    const GaussianPulse& pulse = solver.pulse();
+    const double t = solver.time();
+    out += "</DataArray>\n<DataArray type=\"Float64\" Name=\"p_exact\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < n; ++i) out += fmt::format("{:.9g}\n", pulse.pressure(t, s.x(s.column(i))));
+  }
   out +=
       "</DataArray>\n</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) out += fmt::format("{:.9g} {:.9g} 0\n", s.x(s.column(i)), s.y(s.row(i)));

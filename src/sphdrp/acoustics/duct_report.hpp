@@ -62,7 +62,14 @@ struct DuctAnalysis {
 /// `files` lists the other files written beside it.
 [[nodiscard]] std::string summary_json(const DuctSolver& solver, const RunResult& run, const DuctAnalysis& analysis,
                                        const std::vector<std::string>& files);
-/// A ParaView .vtu (ASCII unstructured grid of vertices) with p and (u, v) at the solver's time.
+/// The part of the scene a particle belongs to (the `region` field of the snapshots).
+enum class Region : unsigned char { duct = 0, inflow_zone = 1, pml = 2 };
+[[nodiscard]] Region vtk_region(const DuctScene& scene, std::size_t particle);
+/// A ParaView .vtu (ASCII unstructured grid of vertices) at the solver's time with the point
+/// fields p, u = (u, v, 0), region (0 duct, 1 inflow zone, 2 PML: vtk_region) and, unless the
+/// scene is a closed box, p_exact: the incident pulse A exp(-(B (t - t0 - x/c0))^2) at the
+/// particle's x (in the PML the undamped pulse, what would be there without the layer; mask
+/// it with region).
 [[nodiscard]] std::string vtu_snapshot(const DuctSolver& solver);
 /// A ParaView .pvd collection of (time, file) pairs.
 [[nodiscard]] std::string pvd_collection(const std::vector<std::pair<double, std::string>>& snapshots);

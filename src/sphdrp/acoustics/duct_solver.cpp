@@ -178,7 +178,17 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
   }
   const auto start = clock::now();
   const long report_every = std::max(1L, steps / 20);
+  std::vector<ProbeRow> rows(r.probes.size());
   for (long n = 0; n < steps; ++n) {
+    if (cb.stop) {
+      if (std::string why = cb.stop(); !why.empty()) {
+        r.complete = false;
+        r.interrupted = true;
+        r.steps = n;
+        r.stopped_reason = std::move(why);
+        break;
+      }
+    }
     r.t.push_back(solver.time());
     for (auto& ps : r.probes) {
       ps.p.push_back(solver.p_at(ps.index));
@@ -187,6 +197,17 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
     }
     if (cb.snapshot && c.vtk_every > 0 && n % c.vtk_every == 0) cb.snapshot(solver);
     solver.step();
+    if (cb.record) {
+      // Row n is final now: the leapfrog's u(t_n) is the mean of u^{n-1/2} (recorded) and
+      // u^{n+1/2} (after this step), the same arithmetic as the averaging below.
+      for (std::size_t i = 0; i < r.probes.size(); ++i) {
+        const ProbeSeries& ps = r.probes[i];
+        rows[i].p = ps.p.back();
+        rows[i].u = leapfrog ? 0.5 * (ps.u.back() + solver.u_at(ps.index)) : ps.u.back();
+        rows[i].v = leapfrog ? 0.5 * (ps.v.back() + solver.v_at(ps.index)) : ps.v.back();
+      }
+      cb.record(n, r.t.back(), rows);
+    }
     if ((n + 1) % blowup_check_interval == 0 || n + 1 == steps) {
       const std::string why = solver.check_blowup();
       if (!why.empty()) {
@@ -223,7 +244,8 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
   return r;
 }
 
-ReferenceReflection reference_reflection(const DuctConfig& config, const RunResult& result) {
+ReferenceReflection reference_reflection(const DuctConfig& config, const RunResult& result,
+                                         const std::function<std::string()>& stop) {
   DuctConfig ref = config;
   const auto probes = config.effective_probes();
   double x_max = 0.0;
@@ -237,9 +259,12 @@ ReferenceReflection reference_reflection(const DuctConfig& config, const RunResu
   ref.probes = probes;
   ref.t_end = t_end;
   DuctSolver solver(ref);
-  const RunResult r = run(solver);
+  RunCallbacks cb;
+  cb.stop = stop;
+  const RunResult r = run(solver, cb);
   ReferenceReflection out;
   out.reference_length = solver.scene().duct_length();
+  out.complete = !r.interrupted;
   for (std::size_t i = 0; i < r.probes.size() && i < result.probes.size(); ++i) {
     const auto& a = result.probes[i].p;
     const auto& b = r.probes[i].p;

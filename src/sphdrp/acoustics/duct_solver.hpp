@@ -177,11 +177,12 @@ struct RunResult {
   std::vector<ProbeSeries> probes;
   long steps = 0;          ///< steps taken (= steps_planned when complete)
   long steps_planned = 0;  ///< ceil(t_end / dt)
-  bool complete = true;    ///< false: stopped by a blow-up (DuctSolver::check_blowup)
-  /// Empty when complete; else one line "blow-up at step N (t = ... s): <why>; CFL used ...,
-  /// computed limit ...".
+  bool complete = true;    ///< false: stopped by a blow-up (DuctSolver::check_blowup) or by RunCallbacks::stop
+  /// Empty when complete; after a blow-up one line "blow-up at step N (t = ... s): <why>; CFL
+  /// used ..., computed limit ..."; after a stop what RunCallbacks::stop returned ("SIGTERM").
   std::string stopped_reason;
-  double wall_s = 0.0;  ///< time stepping only (assembly excluded)
+  bool interrupted = false;  ///< stopped by RunCallbacks::stop (not a blow-up)
+  double wall_s = 0.0;       ///< time stepping only (assembly excluded)
   /// Closed box with the leapfrog only (else NaN): DuctSolver::leapfrog_invariant() and
   /// mean_pressure() before the first and after the last step.
   double invariant_begin = std::numeric_limits<double>::quiet_NaN();
@@ -191,15 +192,29 @@ struct RunResult {
   double setup_s = 0.0;  ///< scene and operator assembly
 };
 
+/// One probe's values at one recorded time (u, v at t_n: for the leapfrog the mean of u^{n-1/2}
+/// and u^{n+1/2}, as in ProbeSeries).
+struct ProbeRow {
+  double p = 0.0, u = 0.0, v = 0.0;
+};
+
 struct RunCallbacks {
   /// Called every few percent with (step, total steps, elapsed wall seconds).
   std::function<void(long, long, double)> progress;
   /// Called after steps 0, N, 2N... when vtk_every = N > 0 (and after the last step).
   std::function<void(const DuctSolver&)> snapshot;
+  /// Called once per recorded time t_n, n = 0, 1, ..., as soon as its values are final (after
+  /// step n + 1, whose u^{n+1/2} completes the leapfrog's u(t_n)), with one row per probe in
+  /// the order of RunResult::probes; the values are those RunResult ends up holding.
+  std::function<void(long n, double t, const std::vector<ProbeRow>& rows)> record;
+  /// Asked before every step; a non-empty answer ("SIGTERM") stops the run there: the record
+  /// so far is kept, complete = false, interrupted = true, stopped_reason = the answer.
+  std::function<std::string()> stop;
 };
 
 /// Runs the solver to config.effective_t_end(), recording every probe at every step, or until
-/// a blow-up is detected (then complete = false and the record ends at the stop).
+/// a blow-up is detected or callbacks.stop asks (then complete = false and the record ends at
+/// the stop).
 /// The leapfrog's u at t_n is the mean of u^{n-1/2} and u^{n+1/2}.
 [[nodiscard]] RunResult run(DuctSolver& solver, const RunCallbacks& callbacks = {});
 
@@ -208,8 +223,12 @@ struct RunCallbacks {
 struct ReferenceReflection {
   double reflection = 0.0;        ///< max over probes and t of |p - p_ref| / A
   double reference_length = 0.0;  ///< m
+  bool complete = true;           ///< false: the reference run was stopped (RunCallbacks::stop)
 };
 /// Runs the reference duct for `config` and compares it with `result` (a run of `config`).
-[[nodiscard]] ReferenceReflection reference_reflection(const DuctConfig& config, const RunResult& result);
+/// `stop` (may be empty) is asked before every step of the reference run (RunCallbacks::stop);
+/// when it stops it, complete = false and the figures cover the reference record so far.
+[[nodiscard]] ReferenceReflection reference_reflection(const DuctConfig& config, const RunResult& result,
+                                                       const std::function<std::string()>& stop = {});
 
 }  // namespace sphdrp::acoustics
