@@ -5,6 +5,7 @@ add_executable(sphdrp
   main.cpp
   common.cpp
   fields_cli.cpp
+  signals.cpp
   cmd_kernels.cpp
   cmd_curve.cpp
   cmd_kstar.cpp

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "common.hpp"
+#include "signals.hpp"
 #include "sphdrp/api/design.hpp"
 #include "sphdrp/kernels/kernel_file.hpp"
 
@@ -25,8 +26,12 @@ void register_design(CLI::App& app) {
     auto progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     const sphdrp::design::DesignRequest r = api::design_request(
         o, sphdrp::cli::command_line(), o.quiet ? std::function<void(const std::string&)>{} : progress);
+    sphdrp::cli::refuse_input_as_output(fields->given(), o.out);
     const sphdrp::design::DesignResult res = sphdrp::design::design_kernel(r);
-    api::write_output(sphdrp::to_json(res.file), o.out);
+    {
+      const sphdrp::cli::DeferSignals whole_or_nothing;  // the file is replaced whole or not at all
+      api::write_output(sphdrp::to_json(res.file), o.out);
+    }
     if (!o.out.empty() && !o.quiet)
       std::fprintf(stderr, "%s\n",
                    fmt::format("design: wrote {} (k*dx = {:.4f}, PPW {:.3f}, max |Ghat| dx = {:.4f})", o.out,

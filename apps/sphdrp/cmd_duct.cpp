@@ -2,9 +2,13 @@
 // Table 1), compared with the exact pulse and with what the dispersion analysis predicts.
 // Options: ac::duct_fields() (the same table gives the TOML keys and the summary's inputs);
 // the run: api::run_duct(). Writes summary.json, probe_<i>.csv, dispersion_measured.csv (two
-// probes) and optional .vtu/.pvd snapshots into --out, atomically (summary.json last).
+// probes) and optional .vtu/.pvd snapshots into --out as the run goes (api/duct.hpp; summary.json
+// last). A non-empty --out is refused (exit 2, nothing touched) unless --overwrite.
 // A blow-up (non-finite field or max |p| > --blowup-factor x A) stops the run: the record so far
 // is written with "complete": false in summary.json, one line on stderr, exit status 3.
+// SIGINT or SIGTERM stops it at the next step: the record so far is written ("complete": false,
+// "stopped_reason": "SIGTERM"), one line on stderr, and the process ends by the signal (a
+// shell reports 130 / 143).
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -15,6 +19,7 @@
 #include <string>
 
 #include "common.hpp"
+#include "signals.hpp"
 #include "sphdrp/acoustics/duct_config.hpp"
 #include "sphdrp/api/duct.hpp"
 
@@ -25,7 +30,6 @@ namespace api = sphdrp::api;
 
 void run(const sphdrp::cli::FieldOptions& fields) {
   const ac::DuctConfig c = ac::resolve_config(fields.given());
-  api::check_output_directory(c.out);
   const bool tty = ::isatty(fileno(stderr)) != 0;
   api::DuctProgress progress;
   if (!c.quiet) {
@@ -36,8 +40,20 @@ void run(const sphdrp::cli::FieldOptions& fields) {
       std::fputs(tty ? ("\r" + line + (step == total ? "\n" : "")).c_str() : (line + "\n").c_str(), stderr);
     };
   }
-  const api::DuctRun r = api::run_duct(c, progress);
-  api::write_files_atomically(c.out, r.files);  // summary.json is renamed in last
+  const sphdrp::cli::StopOnSignal signals;
+  progress.stop = [] { return sphdrp::cli::StopOnSignal::answer(); };
+  const api::DuctRun r = api::run_duct(c, progress);  // checks --out first, then writes as it goes
+  if (const int sig = sphdrp::cli::StopOnSignal::received(); sig != 0) {
+    if (tty && !c.quiet) std::fputs("\n", stderr);  // end the progress line
+    const std::string what = r.interrupted ? fmt::format(
+                                                 "stopped by {} after {} of {} steps; incomplete outputs (summary.json "
+                                                 "\"complete\": false) in {}",
+                                                 sphdrp::cli::signal_name(sig), r.steps, r.steps_planned, c.out)
+                                           : fmt::format("{} received after the run ended; its outputs are in {}",
+                                                         sphdrp::cli::signal_name(sig), c.out);
+    std::fputs(fmt::format("sphdrp duct: {}\n", what).c_str(), stderr);
+    sphdrp::cli::exit_by_signal(sig);
+  }
   if (!r.complete) {
     if (tty && !c.quiet) std::fputs("\n", stderr);  // end the progress line
     std::fputs(

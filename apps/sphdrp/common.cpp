@@ -3,6 +3,12 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "signals.hpp"
+#include "sphdrp/common/errors.hpp"
 
 namespace sphdrp::cli {
 
@@ -63,7 +69,27 @@ void add_output_options(CLI::App& sub, OutputOptions& o) {
 }
 
 void emit(const api::Document& doc, const OutputOptions& o) {
-  write_output(api::render(doc, api::parse_format(o.format)), o.out);
+  const std::string text = api::render(doc, api::parse_format(o.format));
+  const DeferSignals whole_or_nothing;  // a signal during the write leaves no temporary file
+  write_output(text, o.out);
+}
+
+void refuse_input_as_output(const Given& given, const std::string& out) {
+  if (out.empty()) return;
+  std::error_code ec;
+  if (!fs::exists(out, ec)) return;
+  auto check = [&](const std::string& name, const std::string& value) {
+    if (value.empty() || !fs::is_regular_file(value, ec)) return;
+    if (fs::equivalent(value, out, ec) && !ec)
+      throw invalid_input("out", fmt::format("'{}' is the file given as `{}`; writing it would replace the input "
+                                             "(give another file name)",
+                                             out, name));
+  };
+  for (const auto& [name, value] : given) {
+    if (const auto* text = std::get_if<std::string>(&value)) check(name, *text);
+    if (const auto* texts = std::get_if<std::vector<std::string>>(&value))
+      for (const auto& t : *texts) check(name, t);
+  }
 }
 
 std::string conventions_help() {

@@ -35,8 +35,13 @@ struct OutputOptions {
 /// Adds --format csv|json|text (default csv) and --out FILE.
 void add_output_options(CLI::App& sub, OutputOptions& options);
 
-/// Renders `doc` in the chosen format and writes it (atomically to --out, or to stdout).
+/// Renders `doc` in the chosen format and writes it (atomically to --out, or to stdout), with
+/// SIGINT/SIGTERM held during the write (signals.hpp).
 void emit(const api::Document& doc, const OutputOptions& options);
+
+/// Refuses (invalid_input on "out") an --out FILE that is one of the input files given (a
+/// --kernel FILE.json, a --config): writing it would destroy the input.
+void refuse_input_as_output(const Given& given, const std::string& out);
 
 using api::write_files_atomically;
 using api::write_output;
@@ -58,7 +63,9 @@ CLI::App* add_document_command(CLI::App& parent, const std::string& name, const 
   add_output_options(*sub, state->out);
   sub->callback([state, &table, run] {
     Req req{};
-    table.apply(req, state->fields.given());
+    const Given given = state->fields.given();
+    table.apply(req, given);
+    refuse_input_as_output(given, state->out.out);
     emit(run(req, command_line()), state->out);
   });
   return sub;

@@ -100,7 +100,7 @@ def _document(raw: dict, kwargs: dict) -> dict:
 
 def _paper(raw: dict, kwargs: dict) -> dict:
     if kwargs.get("out") is not None:
-        _need_core().write_files(str(kwargs["out"]), list(raw["files"].items()))
+        _need_core().write_files(str(kwargs["out"]), list(raw["files"].items()), bool(kwargs.get("overwrite")))
     return raw
 
 
@@ -123,8 +123,7 @@ def _duct(raw: dict, kwargs: dict) -> dict:
         "dispersion": (_io.read_csv_text(raw["dispersion_csv"], "dispersion_measured.csv").to_dict()
                        if raw["dispersion_csv"] else None),
     }
-    if kwargs.get("out") is not None:
-        _need_core().write_files(str(kwargs["out"]), list(raw["files"]))
+    # With ``out`` the files were written into it as the run went (sphdrp._core.run).
     return result
 
 

@@ -6,10 +6,13 @@
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <functional>
 #include <map>
 #include <optional>
+#include <string_view>
 
 #include "convert.hpp"
 #include "modules.hpp"
@@ -51,6 +54,62 @@ Command document_command(const FieldTable<Req>& table, const std::string& python
                  }};
 }
 
+bool is_given(const Given& given, std::string_view name) {
+  return std::any_of(given.begin(), given.end(), [&](const auto& g) { return g.first == name; });
+}
+
+/// Python's signal handlers run only when the interpreter gets to them: a long run without the
+/// GIL asks, every 0.1 s of wall time, PyErr_CheckSignals() (with the GIL); when a handler
+/// raised (Ctrl-C: KeyboardInterrupt) the run stops at that step ("SIGINT") and the exception is
+/// kept, to be raised once the partial outputs are written.
+class PendingSignal {
+ public:
+  PendingSignal() = default;
+  PendingSignal(const PendingSignal&) = delete;
+  PendingSignal& operator=(const PendingSignal&) = delete;
+  ~PendingSignal() {
+    if (type_ != nullptr) {
+      py::gil_scoped_acquire gil;
+      Py_XDECREF(type_);
+      Py_XDECREF(value_);
+      Py_XDECREF(traceback_);
+    }
+  }
+
+  /// The stop predicate (called without the GIL).
+  std::function<std::string()> predicate() {
+    return [this]() -> std::string {
+      if (type_ != nullptr) return answer_;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_ < std::chrono::milliseconds(100)) return {};
+      last_ = now;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() == 0) return {};
+      PyErr_Fetch(&type_, &value_, &traceback_);
+      answer_ = PyErr_GivenExceptionMatches(type_, PyExc_KeyboardInterrupt) != 0
+                    ? "SIGINT"
+                    : fmt::format("a Python signal handler raised {}",
+                                  type_ != nullptr ? reinterpret_cast<PyTypeObject*>(type_)->tp_name : "an exception");
+      return answer_;
+    };
+  }
+
+  /// With the GIL: raises the kept exception, if any.
+  void raise_if_any() {
+    if (type_ == nullptr) return;
+    PyErr_Restore(type_, value_, traceback_);
+    type_ = value_ = traceback_ = nullptr;
+    throw py::error_already_set();
+  }
+
+ private:
+  PyObject* type_ = nullptr;
+  PyObject* value_ = nullptr;
+  PyObject* traceback_ = nullptr;
+  std::string answer_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
 const std::map<std::string, Command>& commands() {
   static const std::map<std::string, Command> all = [] {
     std::map<std::string, Command> m;
@@ -80,6 +139,9 @@ const std::map<std::string, Command>& commands() {
     m.emplace("paper", Command{api::paper_fields().infos(), [](const Given& given) -> py::object {
                                  api::PaperRequest req;
                                  api::paper_fields().apply(req, given);
+                                 // The files are written (by sphdrp.paper) only with `out`: refuse a
+                                 // non-empty one before computing (api/output.hpp).
+                                 if (is_given(given, "out")) api::check_output_directory(req.out, req.overwrite);
                                  std::optional<api::PaperOutput> out;
                                  {
                                    py::gil_scoped_release release;
@@ -115,11 +177,19 @@ const std::map<std::string, Command>& commands() {
                       }});
     m.emplace("duct", Command{acoustics::duct_fields().infos(), [](const Given& given) -> py::object {
                                 acoustics::DuctConfig c = acoustics::resolve_config(given);
+                                // Files only with `out` (streamed into it as the run goes).
+                                const api::DuctFiles files =
+                                    is_given(given, "out") ? api::DuctFiles::write : api::DuctFiles::memory;
+                                PendingSignal pending;
+                                api::DuctProgress progress;
+                                progress.stop = pending.predicate();
                                 std::optional<api::DuctRun> r;
                                 {
                                   py::gil_scoped_release release;
-                                  r.emplace(api::run_duct(c));
+                                  r.emplace(api::run_duct(c, progress, files));
                                 }
+                                // Ctrl-C: the partial files are written; now raise KeyboardInterrupt.
+                                pending.raise_if_any();
                                 py::dict d;
                                 d["summary_json"] = r->summary_json;
                                 py::list probes;
@@ -128,9 +198,9 @@ const std::map<std::string, Command>& commands() {
                                 d["dispersion_csv"] = r->dispersion_csv.empty()
                                                           ? py::object(py::none())
                                                           : py::object(py::str(r->dispersion_csv));
-                                py::list files;
-                                for (const auto& [name, text] : r->files) files.append(py::make_tuple(name, text));
-                                d["files"] = files;
+                                py::list names;
+                                for (const auto& name : r->files) names.append(py::str(name));
+                                d["files"] = names;
                                 d["complete"] = r->complete;
                                 d["stopped_reason"] = r->stopped_reason;
                                 return d;
@@ -181,12 +251,13 @@ void bind_commands(py::module_& m) {
       "Runs a subcommand with keyword arguments (None = not given) through the library's one path.");
   m.def(
       "write_files",
-      [](const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
+      [](const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files, bool overwrite) {
         py::gil_scoped_release release;
-        api::write_files_atomically(dir, files);
+        api::write_files_atomically(dir, files, overwrite);
       },
-      py::arg("dir"), py::arg("files"),
-      "Writes (name, text) pairs into a directory atomically, the last one last (the command line's writer).");
+      py::arg("dir"), py::arg("files"), py::arg("overwrite") = false,
+      "Writes (name, text) pairs into a directory atomically, the last one last (the command line's writer); "
+      "a non-empty directory is refused unless overwrite, which replaces its contents.");
   m.def(
       "write_output",
       [](const std::string& text, const std::string& path) {

@@ -243,6 +243,14 @@ const FieldTable<DuctConfig>& duct_fields() {
     add(
         {.name = "out", .help = "output directory", .range = "a directory path, not empty"},
         [](auto& c) -> auto& { return c.out; });
+    // Not a TOML key: replacing earlier results is asked for where the run is started, not
+    // kept in a reusable config file (and not recorded in the summary's inputs).
+    t.fields.push_back(bind<C>(
+        {.name = "overwrite",
+         .help = "replace the contents of a non-empty `out` (without it such a directory "
+                 "is refused and left untouched)",
+         .range = "a flag"},
+        [](auto& c) -> auto& { return c.overwrite; }));
     add(
         {.name = "quiet", .help = "no progress on stderr", .range = "a flag"},
         [](auto& c) -> auto& { return c.quiet; });

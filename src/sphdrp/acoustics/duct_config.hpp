@@ -75,6 +75,7 @@ struct DuctConfig {
   unsigned threads = 0;                               ///< 0: all hardware threads
   int vtk_every = 0;                                  ///< write a .vtu snapshot every N steps (0: none)
   std::string out = "duct_out";                       ///< output directory
+  bool overwrite = false;  ///< replace the contents of a non-empty `out` (api/output.hpp); not a TOML key
   bool quiet = false;
   bool allow_unstable = false;  ///< run even when dt exceeds the computed stability limit
   /// Blow-up bound: the run stops (incomplete) once max |p| > blowup_factor A or any field value

@@ -4,30 +4,92 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <functional>
+#include <iterator>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "sphdrp/acoustics/duct_report.hpp"
 #include "sphdrp/acoustics/duct_solver.hpp"
+#include "sphdrp/api/document.hpp"
+#include "sphdrp/api/output.hpp"
 #include "sphdrp/common/errors.hpp"
 
 namespace sphdrp::api {
 
 namespace ac = sphdrp::acoustics;
+namespace fs = std::filesystem;
 
-void check_output_directory(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path d(dir);
-  if (fs::exists(d, ec) && !fs::is_directory(d, ec))
-    throw invalid_input("out", fmt::format("'{}' exists and is not a directory", dir));
-  // The nearest existing ancestor must be writable (the directory is created only at the end).
-  fs::path probe = fs::absolute(d, ec);
-  while (!probe.empty() && !fs::exists(probe, ec)) probe = probe.parent_path();
-  if (probe.empty() || ::access(probe.c_str(), W_OK | X_OK) != 0)
-    throw invalid_input("out", fmt::format("'{}' is not writable", dir));
-}
+namespace {
 
-DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress) {
+/// The files of a run written while it goes (DuctFiles::write).
+class StreamedFiles {
+ public:
+  StreamedFiles(const ac::DuctSolver& solver, const fs::path& dir) : dir_(dir), pulse_(solver.pulse()) {
+    const ac::DuctScene& s = solver.scene();
+    closed_ = s.closed();
+    for (const auto& pr : solver.config().effective_probes()) {
+      // The particle run() records (nearest to the requested point).
+      const std::size_t index = s.nearest(pr.x, pr.y);
+      const double x = s.x(s.column(index)), y = s.y(s.row(index));
+      const std::size_t i = files_.size();
+      files_.emplace_back((dir_ / fmt::format("probe_{}.csv", i)).string());
+      x_.push_back(x);
+      files_.back().append(fmt::format(
+          "# tool: sphdrp\n# version: {}\n# file: probe {} of a `sphdrp duct` run at ({:.9g}, {:.9g}) m, the "
+          "particle nearest to ({:.9g}, {:.9g}) m\n# status: partial, one row appended per step while the run "
+          "goes; when it ends this file is replaced by the complete record, columns t,p,p_exact,p_predicted,u,v "
+          "(summary.json is written last)\nt,p,p_exact,u,v\n",
+          version(), i, x, y, pr.x, pr.y));
+    }
+  }
+
+  /// Appends row n of every probe (the same formatting as probe_csv()).
+  void row(double t, const std::vector<ac::ProbeRow>& rows) {
+    for (std::size_t i = 0; i < rows.size() && i < files_.size(); ++i) {
+      const double pe = closed_ ? std::nan("") : pulse_.pressure(t, x_[i]);
+      line_.clear();
+      fmt::format_to(std::back_inserter(line_), "{:.9g},{:.12g},{:.12g},{:.12g},{:.12g}\n", t, rows[i].p, pe, rows[i].u,
+                     rows[i].v);
+      files_[i].append(line_);
+    }
+  }
+
+  /// Writes the solver's state as snapshot_<step>.vtu and rewrites duct.pvd (each atomically).
+  void snapshot(const ac::DuctSolver& s) {
+    const std::string name = fmt::format("snapshot_{:06d}.vtu", s.steps());
+    if (!snapshots_.empty() && snapshots_.back().second == name) return;
+    write_output(ac::vtu_snapshot(s), (dir_ / name).string());
+    snapshots_.emplace_back(s.time(), name);
+    write_output(ac::pvd_collection(snapshots_), (dir_ / "duct.pvd").string());
+  }
+
+  /// Closes the streamed probe files (before they are replaced by the complete ones).
+  void close() {
+    for (auto& f : files_) f.close();
+  }
+
+  [[nodiscard]] const std::vector<std::pair<double, std::string>>& snapshots() const { return snapshots_; }
+
+ private:
+  fs::path dir_;
+  ac::GaussianPulse pulse_;
+  bool closed_ = false;
+  std::vector<AppendedFile> files_;
+  std::vector<double> x_;
+  std::string line_;
+  std::vector<std::pair<double, std::string>> snapshots_;  ///< (time, name): a few bytes each
+};
+
+}  // namespace
+
+DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFiles files) {
+  const bool write = files == DuctFiles::write;
+  if (write) check_output_directory(c.out, c.overwrite);  // before anything runs: nothing touched
   auto say = [&](const std::string& line) {
     if (progress.say) progress.say(line);
   };
@@ -45,40 +107,70 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress) {
                   ac::to_string(c.precision), sphdrp::to_string(c.integrator), setup_s, solver.stability().cfl,
                   solver.stability().cfl_limit));
 
+  // The set-up succeeded: only now is the directory emptied (overwrite) or created.
+  std::optional<StreamedFiles> stream;
+  if (write) {
+    prepare_output_directory(c.out, c.overwrite);
+    stream.emplace(solver, fs::path(c.out));
+  }
   DuctRun out;
-  std::vector<std::pair<double, std::string>> snapshots;
+  std::string stop_answer;  // the last non-empty answer of progress.stop
+  std::function<std::string()> stop;
+  if (progress.stop)
+    stop = [&]() {
+      std::string why = progress.stop();
+      if (!why.empty()) stop_answer = why;
+      return why;
+    };
   ac::RunCallbacks cb;
   if (progress.step) cb.progress = progress.step;
-  if (c.vtk_every > 0) {
-    cb.snapshot = [&](const ac::DuctSolver& s) {
-      const std::string name = fmt::format("snapshot_{:06d}.vtu", s.steps());
-      if (!snapshots.empty() && snapshots.back().second == name) return;
-      out.files.emplace_back(name, ac::vtu_snapshot(s));
-      snapshots.emplace_back(s.time(), name);
-    };
+  cb.stop = stop;
+  if (stream) {
+    cb.record = [&](long, double t, const std::vector<ac::ProbeRow>& rows) { stream->row(t, rows); };
+    if (c.vtk_every > 0) cb.snapshot = [&](const ac::DuctSolver& s) { stream->snapshot(s); };
   }
   ac::RunResult result = ac::run(solver, cb);
   result.setup_s = setup_s;
   ac::DuctAnalysis analysis = ac::analyse(solver, result);
-  if (c.pml_reference) {
-    analysis.reference = ac::reference_reflection(c, result);
-    say(fmt::format("duct: reflection against a {:.4g} m reference duct: {:.3g} of A",
-                    analysis.reference->reference_length, analysis.reference->reflection));
+  if (c.pml_reference && !result.interrupted) {
+    analysis.reference = ac::reference_reflection(c, result, stop);
+    if (!analysis.reference->complete) {
+      // Stopped during the reference run: the duct's own record is whole, the run as asked is not.
+      result.complete = false;
+      result.interrupted = true;
+      result.stopped_reason = stop_answer;
+      analysis.reference.reset();
+    } else {
+      say(fmt::format("duct: reflection against a {:.4g} m reference duct: {:.3g} of A",
+                      analysis.reference->reference_length, analysis.reference->reflection));
+    }
   }
+  std::vector<std::pair<std::string, std::string>> finals;  // the files written when the run ends
   for (std::size_t i = 0; i < result.probes.size(); ++i) {
     out.probe_csv.push_back(ac::probe_csv(result, analysis, i));
-    out.files.emplace_back(fmt::format("probe_{}.csv", i), out.probe_csv.back());
+    finals.emplace_back(fmt::format("probe_{}.csv", i), out.probe_csv.back());
   }
   if (!analysis.dispersion.empty()) {
     out.dispersion_csv = ac::dispersion_csv(analysis, c.dx);
-    out.files.emplace_back("dispersion_measured.csv", out.dispersion_csv);
+    finals.emplace_back("dispersion_measured.csv", out.dispersion_csv);
   }
-  if (!snapshots.empty()) out.files.emplace_back("duct.pvd", ac::pvd_collection(snapshots));
-  std::vector<std::string> names;
-  for (const auto& fl : out.files) names.push_back(fl.first);
+  std::vector<std::string> names;  // summary.json's "files": the snapshots first, as they were taken
+  if (stream) {
+    for (const auto& sn : stream->snapshots()) names.push_back(sn.second);
+    if (!stream->snapshots().empty()) finals.emplace_back("duct.pvd", ac::pvd_collection(stream->snapshots()));
+    out.snapshots = static_cast<long>(stream->snapshots().size());
+  }
+  for (const auto& fl : finals) names.push_back(fl.first);
   out.summary_json = ac::summary_json(solver, result, analysis, names);
-  out.files.emplace_back("summary.json", out.summary_json);
+  if (stream) {
+    stream->close();
+    for (const auto& [name, text] : finals) write_output(text, (fs::path(c.out) / name).string());
+    write_output(out.summary_json, (fs::path(c.out) / "summary.json").string());  // last
+    out.files = names;
+    out.files.emplace_back("summary.json");
+  }
   out.complete = result.complete;
+  out.interrupted = result.interrupted;
   out.stopped_reason = result.stopped_reason;
   out.steps = result.steps;
   out.steps_planned = result.steps_planned;

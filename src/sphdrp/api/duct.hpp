@@ -12,32 +12,50 @@
 
 namespace sphdrp::api {
 
-/// What a duct run reports while it runs; either may be empty.
+/// What a duct run reports while it runs, and when it stops early; each may be empty.
 struct DuctProgress {
   std::function<void(long step, long total, double wall_s)> step;  ///< every few percent
   std::function<void(const std::string& line)> say;                ///< setup, warnings, the closing lines
+  /// Asked before every step (of the run and of a --pml-reference run); a non-empty answer
+  /// ("SIGTERM") stops the run there: the outputs so far are written, summary.json with
+  /// "complete": false and "stopped_reason" the answer. No global state: the front end decides
+  /// (a signal handler's flag on the command line, Python's signal check).
+  std::function<std::string()> stop;
 };
 
-/// The outputs of a run, ready to be written into the output directory.
+/// Where run_duct puts the files.
+enum class DuctFiles {
+  write,   ///< into config.out as the run goes (streamed), under the rules of api/output.hpp
+  memory,  ///< nowhere: only the texts in DuctRun (Python without `out`)
+};
+
+/// The outputs of a run. With DuctFiles::write they are in config.out when run_duct returns:
+///  - probe_<i>.csv: while the run goes, '# ' metadata lines, then t,p,p_exact,u,v, one row per
+///    step appended (and written through) as soon as it is final; when the run ends (complete
+///    or not) replaced atomically by the complete record t,p,p_exact,p_predicted,u,v;
+///  - snapshot_<step>.vtu when taken (each atomically) and duct.pvd rewritten after each;
+///  - dispersion_measured.csv (two probes, complete run) and summary.json, written last (its
+///    presence means the run has ended; "complete" says whether it ran to t_end).
+/// No snapshot is kept in memory: one is formatted, written and dropped.
 struct DuctRun {
-  /// probe_<i>.csv, dispersion_measured.csv, snapshot_*.vtu and duct.pvd, then summary.json
-  /// (written last, so that its presence means the rest is there).
-  std::vector<std::pair<std::string, std::string>> files;
+  std::vector<std::string> files;  ///< names of the files written (summary.json last); empty with DuctFiles::memory
   std::string summary_json;
-  std::vector<std::string> probe_csv;
-  std::string dispersion_csv;  ///< empty when fewer than two probes
-  bool complete = true;        ///< false: stopped by a blow-up
+  std::vector<std::string> probe_csv;  ///< the complete probe files' texts
+  std::string dispersion_csv;          ///< empty when fewer than two probes
+  bool complete = true;                ///< false: stopped by a blow-up or by DuctProgress::stop
+  bool interrupted = false;            ///< stopped by DuctProgress::stop (stopped_reason is its answer)
   std::string stopped_reason;
   long steps = 0;
   long steps_planned = 0;
+  long snapshots = 0;               ///< snapshot files written
   std::vector<std::string> report;  ///< the closing lines (per-probe errors, rate), when complete
 };
 
-/// Refuses an output directory that cannot be made (an existing non-directory, an ancestor that
-/// is not writable) before anything runs: invalid_input on parameter "out".
-void check_output_directory(const std::string& dir);
-
-/// Runs the configured duct and lays out its files.
-[[nodiscard]] DuctRun run_duct(const acoustics::DuctConfig& config, const DuctProgress& progress = {});
+/// Runs the configured duct and writes (or keeps) its files. With DuctFiles::write the output
+/// directory is checked first, before the solver is set up (check_output_directory(out,
+/// overwrite): a non-empty one is refused unless config.overwrite), and prepared (old contents
+/// removed with overwrite) only once the solver is built, so bad input touches nothing.
+[[nodiscard]] DuctRun run_duct(const acoustics::DuctConfig& config, const DuctProgress& progress = {},
+                               DuctFiles files = DuctFiles::write);
 
 }  // namespace sphdrp::api

@@ -588,10 +588,16 @@ const FieldTable<PaperRequest>& paper_fields() {
       {
           bind<R>(
               {.name = "out",
-               .help = "output directory (created if needed; files are written to a temporary directory inside "
-                       "it, then renamed in)",
+               .help = "output directory (created if needed; refused when it is not empty, unless `overwrite`; "
+                       "files are written to a temporary directory inside it, then renamed in)",
                .range = "a directory path, not empty"},
               [](auto& r) -> auto& { return r.out; }),
+          bind<R>(
+              {.name = "overwrite",
+               .help = "replace the contents of a non-empty `out` (without it such a directory is refused and "
+                       "left untouched)",
+               .range = "a flag"},
+              [](auto& r) -> auto& { return r.overwrite; }),
           bind<R>(
               {.name = "q_step", .help = "Figure 4 sweep step", .range = "in (0, 0.5]"},
               [](auto& r) -> auto& { return r.q_step; }),

@@ -28,6 +28,7 @@ struct PaperRequest {
   double paper_kstar = 0.372;  ///< the paper's stated k*dx at h = 1.02 dx
   int threads = 0;             ///< sweep threads, 0..1024 (0: all cores)
   std::string out = "out";     ///< the directory the front end writes the files into
+  bool overwrite = false;      ///< replace the contents of a non-empty `out` (api/output.hpp)
 };
 
 struct PaperOutput {
