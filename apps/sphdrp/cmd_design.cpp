@@ -27,6 +27,7 @@ void register_design(CLI::App& app) {
     const sphdrp::design::DesignRequest r = api::design_request(
         o, sphdrp::cli::command_line(), o.quiet ? std::function<void(const std::string&)>{} : progress);
     sphdrp::cli::refuse_input_as_output(fields->given(), o.out);
+    api::check_output_file(o.out);  // a FIFO or device is refused before the optimisation, not replaced
     const sphdrp::design::DesignResult res = sphdrp::design::design_kernel(r);
     {
       const sphdrp::cli::DeferSignals whole_or_nothing;  // the file is replaced whole or not at all

@@ -15,9 +15,11 @@ sphdrp_test_sources(acoustics
   pml_extremes_test.cpp
   designed_kernel_test.cpp
 )
-# `sphdrp duct` as a subprocess: outputs, and the one-line errors that leave no output.
+# `sphdrp duct` as a subprocess: outputs, and the one-line errors that leave no output; streamed
+# outputs, --overwrite and SIGINT/SIGTERM (duct_stream_test.cpp, also api::run_duct in-process).
 if(TARGET sphdrp_cli_tests)
   sphdrp_test_sources(cli
     duct_cli_test.cpp
+    duct_stream_test.cpp
   )
 endif()

@@ -81,8 +81,10 @@ const char* kind_of(const fs::file_status& st) {
       return "a block device";
     case fs::file_type::socket:
       return "a socket";
+    case fs::file_type::regular:
+      return "a regular file";
     default:
-      return "not a regular file";
+      return "neither a regular file nor a directory";
   }
 }
 
@@ -98,15 +100,8 @@ bool inside(const fs::path& inner, const fs::path& outer) {
 
 }  // namespace
 
-void write_output(const std::string& text, const std::string& path) {
-  if (path.empty()) {
-    errno = 0;
-    const std::size_t n = std::fwrite(text.data(), 1, text.size(), stdout);
-    if (n != text.size() || std::fflush(stdout) != 0)
-      throw invalid_input(
-          "out", fmt::format("cannot write to standard output: {}", errno != 0 ? std::strerror(errno) : "write error"));
-    return;
-  }
+void check_output_file(const std::string& path) {
+  if (path.empty()) return;
   const fs::path target(path);
   const fs::path dir = parent_dir(target);
   std::error_code ec;
@@ -118,6 +113,21 @@ void write_output(const std::string& text, const std::string& path) {
   // refuse instead (the output is for files; omit `out` for standard output).
   if (const fs::file_status st = fs::status(target, ec); fs::exists(st) && !fs::is_regular_file(st))
     throw invalid_input("out", fmt::format("'{}' is {}, not a regular file; it is not replaced", path, kind_of(st)));
+}
+
+void write_output(const std::string& text, const std::string& path) {
+  if (path.empty()) {
+    errno = 0;
+    const std::size_t n = std::fwrite(text.data(), 1, text.size(), stdout);
+    if (n != text.size() || std::fflush(stdout) != 0)
+      throw invalid_input(
+          "out", fmt::format("cannot write to standard output: {}", errno != 0 ? std::strerror(errno) : "write error"));
+    return;
+  }
+  check_output_file(path);
+  const fs::path target(path);
+  const fs::path dir = parent_dir(target);
+  std::error_code ec;
   const fs::path tmp = write_temp(dir, target.filename().string(), text);
   fs::rename(tmp, target, ec);
   if (ec) {

@@ -27,6 +27,11 @@ namespace sphdrp::api {
 /// A write error (a full disk, a closed pipe) throws sphdrp::invalid_input on parameter "out".
 void write_output(const std::string& text, const std::string& path);
 
+/// Refuses, before anything runs, a file path write_output() would refuse (invalid_input on
+/// "out"): its directory missing, an existing directory, FIFO, device or socket (or a link to
+/// one). An empty path (standard output) passes.
+void check_output_file(const std::string& path);
+
 /// Refuses an output directory by the rules above, before anything runs: invalid_input on
 /// parameter "out" ("'DIR' is not empty (...); ... `overwrite` ..."). Touches nothing.
 void check_output_directory(const std::string& dir, bool overwrite);
