@@ -126,3 +126,79 @@ def test_duct_single_precision(duct, cli, tmp_path):
 ])
 def test_duct_precision_errors_match_cli(duct, cli, tmp_path, args, kw):
     test_duct_errors_match_cli(duct, cli, tmp_path, args, kw)
+
+
+def test_duct_refuses_a_non_empty_out_unless_overwrite(duct, tmp_path):
+    out = tmp_path / "old"
+    out.mkdir()
+    (out / "stray.csv").write_text("an earlier run")
+    with pytest.raises(ValueError) as e:
+        duct(length=1.2, height=0.18, out=str(out))
+    assert str(e.value).startswith(f"out: '{out}' is not empty")
+    assert "or overwrite to replace its contents" in str(e.value)
+    assert [p.name for p in out.iterdir()] == ["stray.csv"]
+    assert (out / "stray.csv").read_text() == "an earlier run"
+    r = duct(length=1.2, height=0.18, out=str(out), overwrite=True)
+    assert r["summary"]["complete"] is True
+    assert sorted(p.name for p in out.iterdir()) == ["probe_0.csv", "summary.json"]
+    assert "overwrite" not in r["summary"]["inputs"]
+    # Without out nothing is written, and the texts are the same as the files'.
+    r2 = duct(length=1.2, height=0.18)
+    assert _no_timing(r2["summary"]) == _no_timing(json.loads((out / "summary.json").read_text()))
+
+
+def test_paper_refuses_a_non_empty_out_before_computing(sp, tmp_path):
+    out = tmp_path / "paper"
+    out.mkdir()
+    (out / "stray.md").write_text("old")
+    with pytest.raises(ValueError, match=r"^out: .* is not empty"):
+        sp.paper(out=str(out), q_step=0.1, n=20)
+    assert (out / "stray.md").read_text() == "old"
+    sp.paper(out=str(out), q_step=0.1, n=20, overwrite=True)
+    assert not (out / "stray.md").exists()
+    assert (out / "paper_values.json").exists()
+
+
+CTRL_C = r"""
+import sys, sphdrp
+try:
+    sphdrp.duct(t_end=2.0, out=sys.argv[1])
+except KeyboardInterrupt:
+    print("KeyboardInterrupt")
+    sys.exit(130)
+print("finished")
+"""
+
+
+def test_ctrl_c_stops_duct_at_the_next_step_and_raises_keyboard_interrupt(duct, tmp_path):
+    # A 45455-step run (tens of seconds) interrupted once its first probe rows are on disk.
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    out = tmp_path / "run"
+    p = subprocess.Popen([sys.executable, "-c", CTRL_C, str(out)], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env=os.environ.copy())
+    probe = out / "probe_0.csv"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and p.poll() is None:
+        if probe.exists() and probe.read_text().count("\n") > 300:
+            break
+        time.sleep(0.01)
+    assert p.poll() is None, p.communicate()
+    p.send_signal(signal.SIGINT)
+    try:
+        stdout, stderr = p.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        pytest.fail("sphdrp.duct did not stop within 60 s of SIGINT")
+    assert p.returncode == 130, stderr
+    assert stdout.strip() == "KeyboardInterrupt"
+    s = json.loads((out / "summary.json").read_text())
+    assert s["complete"] is False
+    assert s["stopped_reason"] == "SIGINT"
+    t = io.read_csv(probe)
+    assert t.columns == ["t", "p", "p_exact", "p_predicted", "u", "v"]
+    assert len(t["t"]) == s["steps_completed"] > 0
+    assert not [n.name for n in out.iterdir() if n.name.startswith(".") or ".tmp" in n.name]
