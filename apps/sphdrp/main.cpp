@@ -5,7 +5,8 @@
 // Exit status: 0 on success; 2 on bad input (sphdrp::invalid_input, a CLI11 parse error, an
 // output that cannot be written) with one line "sphdrp <subcommand>: <message>" on stderr, the
 // parameter spelled as its option (--kdx-max); 1 when a computation fails on valid input
-// (sphdrp::computation_error, memory exhausted); 3 when a simulation blows up.
+// (sphdrp::computation_error, memory exhausted); 3 when a simulation blows up; ended by SIGINT /
+// SIGTERM (a shell reports 130 / 143; signals.hpp), `duct` after writing its record so far.
 
 #include <fmt/format.h>
 

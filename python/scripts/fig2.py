@@ -2,7 +2,7 @@
 """Figure 2 of the paper: kbar dx against k dx for the cubic spline at h = 1.02 dx, with the
 line kbar = k and the deviating point (abs criterion, tol 0.005) marked.
 
-    sphdrp paper --out out/ && /usr/bin/python3 python/scripts/fig2.py --data out/ --out out/figures/fig2
+    sphdrp paper --out out/ --overwrite && /usr/bin/python3 python/scripts/fig2.py --data out/ --out out/figures/fig2
 """
 import sys
 

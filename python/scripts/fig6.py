@@ -6,7 +6,7 @@ Reads `sphdrp duct --out DIR` directories (summary.json, probe_<i>.csv with colu
 t,p,p_exact,p_predicted,u,v), one per h, found under the given roots. Skips with a message
 when there is none.
 
-    for q in 1.02 2.02 3.02 4.02; do sphdrp duct --q $q --out out/duct/q$q; done
+    for q in 1.02 2.02 3.02 4.02; do sphdrp duct --q $q --out out/duct/q$q --overwrite; done
     /usr/bin/python3 python/scripts/fig6.py --data out/duct --out out/figures/fig6
 """
 import sys

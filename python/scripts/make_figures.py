@@ -1,13 +1,13 @@
 #!/usr/bin/python3
 """The main job's last step: every figure, PNG + SVG, from the data the C++ tools wrote.
 
-    ./build/apps/sphdrp/sphdrp paper --out out
+    ./build/apps/sphdrp/sphdrp paper --out out --overwrite
     /usr/bin/python3 python/scripts/make_figures.py --data out --out out/figures
 
 Paper figures (2, 3, 4) come from `sphdrp paper`'s files in --data; Figure 6 and the duct's
 measured phase speed from `sphdrp duct` directories found under --duct (default: --data).
 When there is none, the four Table 1 runs are made first (unless --no-duct-runs):
-`sphdrp duct --q Q --out DATA/duct/qQ` for Q = 1.02, 2.02, 3.02, 4.02, and one more at
+`sphdrp duct --q Q --out DATA/duct/qQ --overwrite` for Q = 1.02, 2.02, 3.02, 4.02, and one more at
 q = 1.02 with two probes on the axis for the measured phase speed (a second or two each);
 the designed kernels from --kernels (default data/kernels); the stencil and anisotropy
 figures are computed through the bindings. A figure whose data is absent is skipped with a
@@ -61,7 +61,8 @@ def run_ducts(root: Path, quick: bool = False) -> list[str]:
     cmds = []
     for name, args in jobs:
         out = root / name
-        cmd = ["sphdrp", "duct", *args, *small, "--out", str(out), "--quiet"]
+        # --overwrite: a directory left without a readable run (no summary.json) is remade whole.
+        cmd = ["sphdrp", "duct", *args, *small, "--out", str(out), "--overwrite", "--quiet"]
         cmds.append(" ".join(cmd))
         if cli and Path(cli).is_file():
             p = subprocess.run([cli, *cmd[1:]], capture_output=True, text=True, timeout=1800)
@@ -74,7 +75,7 @@ def run_ducts(root: Path, quick: bool = False) -> list[str]:
                 kw["probe"] = probes
             if quick:
                 kw.update(length=1.2, height=0.18)
-            sphdrp.duct(out=str(out), **kw)
+            sphdrp.duct(out=str(out), overwrite=True, **kw)
         else:
             print("make_figures: no sphdrp executable or duct binding; duct runs skipped")
             return []

@@ -193,7 +193,9 @@ design = _define(
 duct = _define(
     "duct", "duct",
     "``sphdrp duct``: the 2D duct of Section 5 (Figure 6), compared with the exact pulse and with the "
-    "dispersion analysis's prediction. The files are written into ``out`` only when ``out`` is given.",
+    "dispersion analysis's prediction. The files are written into ``out`` only when ``out`` is given, "
+    "as the run goes (a non-empty ``out`` is refused unless ``overwrite``); Ctrl-C stops the run at "
+    "the next step, writes the record so far (``complete``: false) and raises KeyboardInterrupt.",
     "dict\n    ``summary`` (summary.json as a dict), ``probes`` (NumPy columns t, p, p_exact, "
     "p_predicted, u, v per probe), ``dispersion`` (dispersion_measured.csv's columns, or None).", _duct,
     python_defaults={"quiet": True})
