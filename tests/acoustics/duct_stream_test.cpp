@@ -301,6 +301,20 @@ TEST(DuctOut, SymbolicLinksAndTheCurrentDirectory) {
   EXPECT_EQ(contents(work), before);
 }
 
+TEST(DuctOut, OverwriteIsNotATomlKey) {
+  // Replacing earlier results is asked for on the command line, not kept in a config file.
+  TempDir tmp;
+  const fs::path cfg = tmp.path / "run.toml";
+  std::ofstream(cfg) << "overwrite = true\n";
+  const fs::path out = tmp.path / "old";
+  fs::create_directory(out);
+  std::ofstream(out / "keep") << "keep";
+  const CliRun r = cli(fmt::format("duct {} --config '{}' --out '{}'", small, cfg.string(), out.string()), tmp);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(Contains(r.err, "key 'overwrite': unknown key")) << r.err;
+  EXPECT_EQ(slurp(out / "keep"), "keep");
+}
+
 TEST(PaperOut, NonEmptyRefusedBeforeComputingAndOverwriteReplaces) {
   TempDir tmp;
   const fs::path out = tmp.path / "paper";
@@ -332,6 +346,15 @@ TEST(FileOut, AnInputFileOrAFifoIsNotReplaced) {
       StartsWith(r.err, fmt::format("sphdrp kstar: --out: '{}' is the file given as --kernel", kernel.string())))
       << r.err;
   EXPECT_EQ(slurp(kernel), original);
+  // A symbolic link to a device: refused, the link left alone.
+  const fs::path to_null = tmp.path / "to_null";
+  fs::create_symlink("/dev/null", to_null);
+  const CliRun n = cli(fmt::format("kstar --kernel cubic --q 1.02 --out '{}'", to_null.string()), tmp);
+  EXPECT_EQ(n.status, 2);
+  EXPECT_TRUE(StartsWith(n.err, fmt::format("sphdrp kstar: --out: '{}' is a character device", to_null.string())))
+      << n.err;
+  EXPECT_TRUE(fs::is_symlink(to_null));
+  EXPECT_EQ(fs::read_symlink(to_null), "/dev/null");
   // A FIFO as design's --out: refused, not replaced by a regular file (and not blocked on).
   const fs::path fifo = tmp.path / "fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
@@ -344,6 +367,39 @@ TEST(FileOut, AnInputFileOrAFifoIsNotReplaced) {
   ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
   EXPECT_TRUE(S_ISFIFO(st.st_mode));
   EXPECT_TRUE(temporaries(tmp.path).empty());
+}
+
+TEST(PaperSignal, SigtermWhileComputingLeavesNothing) {
+  TempDir tmp;
+  const fs::path out = tmp.path / "paper", err = tmp.path / "stderr.txt";
+  // A paper with a fine Figure 4 sweep (q step 1e-5, one thread: seconds) stopped 0.3 s in.
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::signal(SIGTERM, SIG_DFL);
+    const int fd = ::open("/dev/null", O_WRONLY);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+    ::execl(SPHDRP_CLI, SPHDRP_CLI, "paper", "--q-step", "0.00001", "--threads", "1", "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  const int status = wait_for(pid, 60.0);
+  ASSERT_NE(status, -1);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) GTEST_SKIP() << "paper finished within 0.3 s";
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(WTERMSIG(status), SIGTERM);
+  // Nothing, or (had the signal come during the writes) everything and no temporary directory.
+  if (fs::exists(out)) {
+    EXPECT_TRUE(temporaries(out).empty());
+    long entries = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++entries;
+    EXPECT_TRUE(entries == 0 || entries == 7) << entries;
+  }
 }
 
 // ---- api::run_duct: streaming ---------------------------------------------------------------
