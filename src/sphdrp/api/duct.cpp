@@ -26,7 +26,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The files of a run written while it goes (DuctFiles::write).
+/// The files of a run written while it goes (DuctFiles::write). Probe rows are written through
+/// (write(2)) at least every flush_interval, at every progress report and when the run ends; a
+/// write per row and step cost 15 % of the default duct's step time.
 class StreamedFiles {
  public:
   StreamedFiles(const ac::DuctSolver& solver, const fs::path& dir) : dir_(dir), pulse_(solver.pulse()) {
@@ -38,12 +40,13 @@ class StreamedFiles {
       const double x = s.x(s.column(index)), y = s.y(s.row(index));
       const std::size_t i = files_.size();
       files_.emplace_back((dir_ / fmt::format("probe_{}.csv", i)).string());
+      pending_.emplace_back();
       x_.push_back(x);
       files_.back().append(fmt::format(
           "# tool: sphdrp\n# version: {}\n# file: probe {} of a `sphdrp duct` run at ({:.9g}, {:.9g}) m, the "
-          "particle nearest to ({:.9g}, {:.9g}) m\n# status: partial, one row appended per step while the run "
-          "goes; when it ends this file is replaced by the complete record, columns t,p,p_exact,p_predicted,u,v "
-          "(summary.json is written last)\nt,p,p_exact,u,v\n",
+          "particle nearest to ({:.9g}, {:.9g}) m\n# status: partial, one row per step appended while the run "
+          "goes (written through every 20 ms); when it ends this file is replaced by the complete record, columns "
+          "t,p,p_exact,p_predicted,u,v (summary.json is written last)\nt,p,p_exact,u,v\n",
           version(), i, x, y, pr.x, pr.y));
     }
   }
@@ -52,11 +55,19 @@ class StreamedFiles {
   void row(double t, const std::vector<ac::ProbeRow>& rows) {
     for (std::size_t i = 0; i < rows.size() && i < files_.size(); ++i) {
       const double pe = closed_ ? std::nan("") : pulse_.pressure(t, x_[i]);
-      line_.clear();
-      fmt::format_to(std::back_inserter(line_), "{:.9g},{:.12g},{:.12g},{:.12g},{:.12g}\n", t, rows[i].p, pe, rows[i].u,
-                     rows[i].v);
-      files_[i].append(line_);
+      fmt::format_to(std::back_inserter(pending_[i]), "{:.9g},{:.12g},{:.12g},{:.12g},{:.12g}\n", t, rows[i].p, pe,
+                     rows[i].u, rows[i].v);
     }
+    if (std::chrono::steady_clock::now() - last_flush_ >= flush_interval) flush();
+  }
+
+  /// Writes the rows appended since the last flush through to the files.
+  void flush() {
+    for (std::size_t i = 0; i < files_.size(); ++i) {
+      if (!pending_[i].empty()) files_[i].append(pending_[i]);
+      pending_[i].clear();
+    }
+    last_flush_ = std::chrono::steady_clock::now();
   }
 
   /// Writes the solver's state as snapshot_<step>.vtu and rewrites duct.pvd (each atomically).
@@ -70,6 +81,7 @@ class StreamedFiles {
 
   /// Closes the streamed probe files (before they are replaced by the complete ones).
   void close() {
+    flush();
     for (auto& f : files_) f.close();
   }
 
@@ -81,7 +93,9 @@ class StreamedFiles {
   bool closed_ = false;
   std::vector<AppendedFile> files_;
   std::vector<double> x_;
-  std::string line_;
+  std::vector<std::string> pending_;  ///< per probe: rows not yet written through
+  static constexpr std::chrono::milliseconds flush_interval{20};
+  std::chrono::steady_clock::time_point last_flush_ = std::chrono::steady_clock::now();
   std::vector<std::pair<double, std::string>> snapshots_;  ///< (time, name): a few bytes each
 };
 
@@ -123,7 +137,11 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFile
       return why;
     };
   ac::RunCallbacks cb;
-  if (progress.step) cb.progress = progress.step;
+  if (progress.step || stream)
+    cb.progress = [&](long step, long total, double wall) {
+      if (stream) stream->flush();  // what a progress report counts is on disk
+      if (progress.step) progress.step(step, total, wall);
+    };
   cb.stop = stop;
   if (stream) {
     cb.record = [&](long, double t, const std::vector<ac::ProbeRow>& rows) { stream->row(t, rows); };

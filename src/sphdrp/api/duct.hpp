@@ -31,8 +31,9 @@ enum class DuctFiles {
 
 /// The outputs of a run. With DuctFiles::write they are in config.out when run_duct returns:
 ///  - probe_<i>.csv: while the run goes, '# ' metadata lines, then t,p,p_exact,u,v, one row per
-///    step appended (and written through) as soon as it is final; when the run ends (complete
-///    or not) replaced atomically by the complete record t,p,p_exact,p_predicted,u,v;
+///    step appended as soon as it is final (written through every 20 ms and before every
+///    progress report); when the run ends (complete or not) replaced atomically by the complete
+///    record t,p,p_exact,p_predicted,u,v;
 ///  - snapshot_<step>.vtu when taken (each atomically) and duct.pvd rewritten after each;
 ///  - dispersion_measured.csv (two probes, complete run) and summary.json, written last (its
 ///    presence means the run has ended; "complete" says whether it ran to t_end).
