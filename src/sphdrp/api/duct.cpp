@@ -1,7 +1,6 @@
 #include "sphdrp/api/duct.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -17,7 +16,6 @@
 #include "sphdrp/acoustics/duct_solver.hpp"
 #include "sphdrp/api/document.hpp"
 #include "sphdrp/api/output.hpp"
-#include "sphdrp/common/errors.hpp"
 
 namespace sphdrp::api {
 
