@@ -8,6 +8,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Every part is named ON first, so that a build/ configured by scripts/test.sh gets them back.
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSPHDRP_BUILD_APPS=ON -DSPHDRP_BUILD_PYTHON=ON \
-  -DSPHDRP_BUILD_TESTS=ON -DSPHDRP_BUILD_BENCH=ON "$@" >/dev/null
+# CMAKE_UNITY_BUILD: each target's sources are compiled in batches of 8 files, so that the
+# heavy headers (CLI11, pybind11, nlohmann/json, Eigen, fmt) are parsed and their inline code
+# generated once per batch instead of once per file: a clean build takes about 40 % of the CPU
+# time of a file-by-file one. For editing, a build without it (-DCMAKE_UNITY_BUILD=OFF)
+# recompiles one file instead of its batch.
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DSPHDRP_BUILD_APPS=ON \
+  -DSPHDRP_BUILD_PYTHON=ON -DSPHDRP_BUILD_TESTS=ON -DSPHDRP_BUILD_BENCH=ON "$@" >/dev/null
 cmake --build build -j"$(nproc)"

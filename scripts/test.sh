@@ -41,7 +41,8 @@ stage "build (ASan + UBSan)"
 # Debug with -O1 -g1 for the library: the sanitizers' usual optimisation level and line tables
 # for their reports. The test files at -O0: their own code is cheap to run and -O0 halves their
 # compile time. No command line here: the command-line tests run the Release one.
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+# Unity batches as in scripts/build.sh.
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DCMAKE_UNITY_BUILD=ON \
   -DSPHDRP_SANITIZE=ON -DSPHDRP_TEST_COMPILE_OPTIONS=-O0 \
   -DSPHDRP_BUILD_APPS=OFF -DSPHDRP_BUILD_BENCH=OFF -DSPHDRP_BUILD_PYTHON=OFF -DSPHDRP_INSTALL=OFF \
   -DSPHDRP_TEST_CLI="$PWD/build/apps/sphdrp/sphdrp" >/dev/null

@@ -47,21 +47,12 @@ using sphdrp::test::TempDir;
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string err;
-};
+using sphdrp::test::CliRun;
 
-/// Runs `sphdrp <args>` through the shell in `cwd` (empty: here).
-CliRun cli(const std::string& args, const TempDir& tmp, const fs::path& cwd = {}) {
-  const fs::path err = tmp.path / "stderr.txt";
+/// Runs `sphdrp <args>` through the shell in `cwd` (empty: here), standard error captured.
+CliRun cli(const std::string& args, const TempDir&, const fs::path& cwd = {}) {
   const std::string cd = cwd.empty() ? std::string() : fmt::format("cd '{}' && ", cwd.string());
-  const std::string cmd = fmt::format("{}'{}' {} 2> '{}'", cd, SPHDRP_CLI, args, err.string());
-  const int rc = std::system(cmd.c_str());
-  CliRun r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.err = slurp(err);
-  return r;
+  return sphdrp::test::run_shell(fmt::format("{}'{}' {}", cd, SPHDRP_CLI, args), false);
 }
 
 long count_lines(const std::string& s) { return static_cast<long>(std::count(s.begin(), s.end(), '\n')); }
@@ -207,7 +198,7 @@ INSTANTIATE_TEST_SUITE_P(Signals, DuctSignal, ::testing::Values(SIGTERM, SIGINT)
 
 // ---- --out and --overwrite --------------------------------------------------------------------
 
-const char* small = "--length 1.5 --height 0.06 --quiet";
+const char* short_duct = "--length 1.5 --height 0.06 --quiet";
 
 TEST(DuctOut, NonEmptyDirectoryRefusedAndUntouched) {
   TempDir tmp;
@@ -217,7 +208,7 @@ TEST(DuctOut, NonEmptyDirectoryRefusedAndUntouched) {
   std::ofstream(out / "sub" / "keep.txt") << "keep";
   std::ofstream(out / ".hidden") << "x";
   const auto before = contents(out);
-  const CliRun r = cli(fmt::format("duct {} --out '{}'", small, out.string()), tmp);
+  const CliRun r = cli(fmt::format("duct {} --out '{}'", short_duct, out.string()), tmp);
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(count_lines(r.err), 1) << r.err;
   EXPECT_TRUE(StartsWith(r.err, fmt::format("sphdrp duct: --out: '{}' is not empty (3 entries", out.string())))
@@ -227,7 +218,7 @@ TEST(DuctOut, NonEmptyDirectoryRefusedAndUntouched) {
   // An empty directory is fine.
   const fs::path empty = tmp.path / "empty";
   fs::create_directory(empty);
-  EXPECT_EQ(cli(fmt::format("duct {} --out '{}'", small, empty.string()), tmp).status, 0);
+  EXPECT_EQ(cli(fmt::format("duct {} --out '{}'", short_duct, empty.string()), tmp).status, 0);
   EXPECT_TRUE(fs::exists(empty / "summary.json"));
 }
 
@@ -240,12 +231,12 @@ TEST(DuctOut, OverwriteReplacesTheOldContentsWholeOnlyOnceTheRunStarts) {
   std::ofstream(out / "probe_7.csv") << "t,p\n";
   // Bad input with --overwrite: refused before anything is touched.
   const auto before = contents(out);
-  const CliRun bad = cli(fmt::format("duct {} --dt 1e-3 --overwrite --out '{}'", small, out.string()), tmp);
+  const CliRun bad = cli(fmt::format("duct {} --dt 1e-3 --overwrite --out '{}'", short_duct, out.string()), tmp);
   EXPECT_EQ(bad.status, 2);
   EXPECT_TRUE(StartsWith(bad.err, "sphdrp duct: --dt:")) << bad.err;
   EXPECT_EQ(contents(out), before);
   // --overwrite: the new run alone.
-  const CliRun r = cli(fmt::format("duct {} --overwrite --out '{}'", small, out.string()), tmp);
+  const CliRun r = cli(fmt::format("duct {} --overwrite --out '{}'", short_duct, out.string()), tmp);
   ASSERT_EQ(r.status, 0) << r.err;
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(out)) names.insert(e.path().filename().string());
@@ -262,12 +253,12 @@ TEST(DuctOut, SymbolicLinksAndTheCurrentDirectory) {
   const fs::path to_dir = tmp.path / "to_dir";
   fs::create_directory_symlink(target, to_dir);
   // A link to an (empty) directory is followed.
-  ASSERT_EQ(cli(fmt::format("duct {} --out '{}'", small, to_dir.string()), tmp).status, 0);
+  ASSERT_EQ(cli(fmt::format("duct {} --out '{}'", short_duct, to_dir.string()), tmp).status, 0);
   EXPECT_TRUE(fs::is_symlink(to_dir));
   EXPECT_TRUE(fs::exists(target / "summary.json"));
   // With --overwrite the link stays and the directory it points to is emptied and refilled.
   std::ofstream(target / "stray") << "x";
-  ASSERT_EQ(cli(fmt::format("duct {} --overwrite --out '{}'", small, to_dir.string()), tmp).status, 0);
+  ASSERT_EQ(cli(fmt::format("duct {} --overwrite --out '{}'", short_duct, to_dir.string()), tmp).status, 0);
   EXPECT_TRUE(fs::is_symlink(to_dir));
   EXPECT_FALSE(fs::exists(target / "stray"));
   EXPECT_TRUE(fs::exists(target / "summary.json"));
@@ -278,7 +269,7 @@ TEST(DuctOut, SymbolicLinksAndTheCurrentDirectory) {
   fs::create_symlink(file, to_file);
   fs::create_symlink(tmp.path / "nowhere", dangling);
   for (const auto& [link, what] : {std::pair{to_file, "a regular file"}, std::pair{dangling, "nothing"}}) {
-    const CliRun r = cli(fmt::format("duct {} --overwrite --out '{}'", small, link.string()), tmp);
+    const CliRun r = cli(fmt::format("duct {} --overwrite --out '{}'", short_duct, link.string()), tmp);
     EXPECT_EQ(r.status, 2) << link;
     EXPECT_TRUE(
         StartsWith(r.err, fmt::format("sphdrp duct: --out: '{}' is a symbolic link to {};", link.string(), what)))
@@ -293,8 +284,8 @@ TEST(DuctOut, SymbolicLinksAndTheCurrentDirectory) {
   std::ofstream(work / "precious.txt") << "keep";
   const auto before = contents(work);
   for (const std::string dir : {".", ".."}) {
-    const CliRun r =
-        cli(fmt::format("duct {} --overwrite --out {}", small, dir), tmp, dir == "." ? work : work / "inner");
+    const CliRun r = cli(fmt::format("duct {} --overwrite --out {}", short_duct, dir), tmp,
+                         dir == "." ? work : work / "inner");
     EXPECT_EQ(r.status, 2) << dir;
     EXPECT_TRUE(Contains(r.err, "holds the current directory")) << r.err;
   }
@@ -309,7 +300,8 @@ TEST(DuctOut, OverwriteIsNotATomlKey) {
   const fs::path out = tmp.path / "old";
   fs::create_directory(out);
   std::ofstream(out / "keep") << "keep";
-  const CliRun r = cli(fmt::format("duct {} --config '{}' --out '{}'", small, cfg.string(), out.string()), tmp);
+  const CliRun r =
+      cli(fmt::format("duct {} --config '{}' --out '{}'", short_duct, cfg.string(), out.string()), tmp);
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(Contains(r.err, "key 'overwrite': unknown key")) << r.err;
   EXPECT_EQ(slurp(out / "keep"), "keep");

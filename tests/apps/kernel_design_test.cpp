@@ -67,23 +67,8 @@ fs::path write_kernel(const fs::path& dir, const std::string& stem, const std::s
   return file;
 }
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-CliRun run(const std::string& args) {
-  TempDir dir;
-  const fs::path out = dir.path / "stdout", err = dir.path / "stderr";
-  const std::string cmd = fmt::format("'{}' {} > '{}' 2> '{}'", SPHDRP_CLI, args, out.string(), err.string());
-  const int rc = std::system(cmd.c_str());
-  CliRun r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+using sphdrp::test::CliRun;
+using sphdrp::test::run_cli;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
@@ -189,7 +174,7 @@ TEST(KernelDesignCli, DuctRefusesAHexDesignWithExitTwoAndWritesNothing) {
   TempDir dir;
   const fs::path file = write_kernel(dir.path, "hex", "hex");
   const fs::path out = dir.path / "run";
-  const CliRun r = run(fmt::format("duct {} --kernel '{}' --out '{}'", small_duct, file.string(), out.string()));
+  const CliRun r = run_cli(fmt::format("duct {} --kernel '{}' --out '{}'", small_duct, file.string(), out.string()));
   EXPECT_EQ(r.status, 2);
   ASSERT_EQ(lines_of(r.err).size(), 1u) << r.err;
   EXPECT_EQ(r.err, fmt::format("sphdrp duct: --kernel: '{}' was designed for the hex lattice; the duct uses the square "
@@ -202,7 +187,7 @@ TEST(KernelDesignCli, DuctRunsAtTheDesignQAndRecordsAnotherQ) {
   TempDir dir;
   const fs::path file = write_kernel(dir.path, "sq", "square");
   const fs::path a = dir.path / "a", b = dir.path / "b";
-  const CliRun ra = run(fmt::format("duct {} --kernel '{}' --out '{}'", small_duct, file.string(), a.string()));
+  const CliRun ra = run_cli(fmt::format("duct {} --kernel '{}' --out '{}'", small_duct, file.string(), a.string()));
   ASSERT_EQ(ra.status, 0) << ra.err;
   EXPECT_EQ(ra.err, "");
   const json sa = json::parse(slurp(a / "summary.json"));
@@ -212,7 +197,7 @@ TEST(KernelDesignCli, DuctRunsAtTheDesignQAndRecordsAnotherQ) {
   EXPECT_EQ(sa["warnings"], json::array());
 
   const CliRun rb =
-      run(fmt::format("duct {} --kernel '{}' --q 1.02 --out '{}'", small_duct, file.string(), b.string()));
+      run_cli(fmt::format("duct {} --kernel '{}' --q 1.02 --out '{}'", small_duct, file.string(), b.string()));
   ASSERT_EQ(rb.status, 0) << rb.err;
   // One line, even under --quiet.
   EXPECT_EQ(rb.err, "duct: warning: " + q_warning(file, "1.02") + "\n");
@@ -225,7 +210,7 @@ TEST(KernelDesignCli, DuctFullyDiscreteDesignRunsAtItsC) {
   TempDir dir;
   const fs::path file = write_kernel(dir.path, "fd", "square", "rk4", 0.3);
   const fs::path out = dir.path / "run";
-  const CliRun r = run(fmt::format("duct {} --kernel '{}' --out '{}'", small_duct, file.string(), out.string()));
+  const CliRun r = run_cli(fmt::format("duct {} --kernel '{}' --out '{}'", small_duct, file.string(), out.string()));
   ASSERT_EQ(r.status, 0) << r.err;
   const json s = json::parse(slurp(out / "summary.json"));
   EXPECT_DOUBLE_EQ(s["inputs"]["dt"].get<double>(), 0.3 * 0.03 / 340.0);
@@ -245,7 +230,7 @@ TEST(KernelDesignCli, AnalysisCommandsDefaultToTheDesignAndWarnOffIt) {
   for (const char* cmd : {"kstar", "curve --n 8", "stability --n 4"}) {
     const std::string base = fmt::format("{} --kernel '{}' --format json", cmd, file.string());
     const std::string name = std::string(cmd).substr(0, std::string(cmd).find(' '));
-    const CliRun d = run(base);
+    const CliRun d = run_cli(base);
     ASSERT_EQ(d.status, 0) << cmd << ": " << d.err;
     EXPECT_EQ(d.err, "") << cmd;
     const json jd = json::parse(d.out);
@@ -255,14 +240,14 @@ TEST(KernelDesignCli, AnalysisCommandsDefaultToTheDesignAndWarnOffIt) {
     EXPECT_EQ(jd["metadata"]["design"]["file"], file.string()) << cmd;
     EXPECT_FALSE(jd["metadata"].contains("warnings")) << cmd;
 
-    const CliRun q = run(base + " --q 1.02");
+    const CliRun q = run_cli(base + " --q 1.02");
     ASSERT_EQ(q.status, 0) << cmd << ": " << q.err;
     EXPECT_EQ(q.err, fmt::format("{}: warning: {}\n", name, q_warning(file, "1.02"))) << cmd;
     const json jq = json::parse(q.out);
     EXPECT_EQ(jq["q"].get<double>(), 1.02) << cmd;
     EXPECT_EQ(jq["metadata"]["warnings"], json::array({q_warning(file, "1.02")})) << cmd;
 
-    const CliRun l = run(base + " --lattice hex");
+    const CliRun l = run_cli(base + " --lattice hex");
     ASSERT_EQ(l.status, 0) << cmd << ": " << l.err;
     EXPECT_EQ(l.err, fmt::format("{}: warning: {}\n", name, lattice_warning)) << cmd;
     const json jl = json::parse(l.out);
@@ -270,15 +255,16 @@ TEST(KernelDesignCli, AnalysisCommandsDefaultToTheDesignAndWarnOffIt) {
     EXPECT_EQ(jl["metadata"]["warnings"], json::array({lattice_warning})) << cmd;
   }
   // --dim 2 keeps a 2D design's lattice; --dim 1 leaves it (one warning, and the q one).
-  const CliRun d1 = run(fmt::format("kstar --kernel '{}' --dim 1 --q 1 --format json", file.string()));
+  const CliRun d1 = run_cli(fmt::format("kstar --kernel '{}' --dim 1 --q 1 --format json", file.string()));
   ASSERT_EQ(d1.status, 0) << d1.err;
   EXPECT_EQ(lines_of(d1.err).size(), 2u) << d1.err;
   EXPECT_TRUE(StartsWith(d1.err, "kstar: warning: lattice = line differs from lattice = square")) << d1.err;
   const json hex = json::parse(
-      run(fmt::format("kstar --kernel '{}' --format json --dim 2", write_kernel(dir.path, "hx", "hex").string())).out);
+      run_cli(fmt::format("kstar --kernel '{}' --format json --dim 2", write_kernel(dir.path, "hx", "hex").string()))
+          .out);
   EXPECT_EQ(hex["lattice"], "hex");
   // CSV records the warning among its metadata lines.
-  const CliRun csv = run(fmt::format("kstar --kernel '{}' --q 1.02", file.string()));
+  const CliRun csv = run_cli(fmt::format("kstar --kernel '{}' --q 1.02", file.string()));
   EXPECT_TRUE(Contains(csv.out, "# warnings: [\"" + q_warning(file, "1.02") + "\"]")) << csv.out;
 }
 
@@ -287,7 +273,7 @@ TEST(KernelDesignCli, SweepAndTheStabilityQSweepWarnOnlyOfTheLattice) {
   const fs::path hex = write_kernel(dir.path, "hx", "hex");
   // The sweep runs on the design lattice by default (it used to take square).
   const CliRun s =
-      run(fmt::format("sweep --kernel '{}' --q-min 1 --q-max 1.5 --q-step 0.25 --format json", hex.string()));
+      run_cli(fmt::format("sweep --kernel '{}' --q-min 1 --q-max 1.5 --q-step 0.25 --format json", hex.string()));
   ASSERT_EQ(s.status, 0) << s.err;
   EXPECT_EQ(s.err, "");
   const json js = json::parse(s.out);
@@ -295,18 +281,18 @@ TEST(KernelDesignCli, SweepAndTheStabilityQSweepWarnOnlyOfTheLattice) {
   EXPECT_EQ(js["metadata"]["design"]["lattice"], "hex");
   const std::string square_warning = fmt::format(
       "lattice = square differs from lattice = hex, the lattice the kernel file '{}' was designed for", hex.string());
-  const CliRun sq = run(fmt::format(
+  const CliRun sq = run_cli(fmt::format(
       "sweep --kernel '{}' --lattice square --q-min 1 --q-max 1.5 --q-step 0.25 --format json", hex.string()));
   ASSERT_EQ(sq.status, 0) << sq.err;
   EXPECT_EQ(sq.err, "sweep: warning: " + square_warning + "\n");
   EXPECT_EQ(json::parse(sq.out)["metadata"]["warnings"], json::array({square_warning}));
   // stability's q sweep leaves the design q by construction: no q warning.
   const CliRun st =
-      run(fmt::format("stability --kernel '{}' --q-min 1 --q-max 1.5 --q-step 0.25 --format json", hex.string()));
+      run_cli(fmt::format("stability --kernel '{}' --q-min 1 --q-max 1.5 --q-step 0.25 --format json", hex.string()));
   ASSERT_EQ(st.status, 0) << st.err;
   EXPECT_EQ(st.err, "");
   EXPECT_EQ(json::parse(st.out)["lattice"], "hex");
-  const CliRun stl = run(fmt::format(
+  const CliRun stl = run_cli(fmt::format(
       "stability --kernel '{}' --lattice square --q-min 1 --q-max 1.5 --q-step 0.25 --format json", hex.string()));
   ASSERT_EQ(stl.status, 0) << stl.err;
   EXPECT_EQ(stl.err, "stability: warning: " + square_warning + "\n");
@@ -315,12 +301,12 @@ TEST(KernelDesignCli, SweepAndTheStabilityQSweepWarnOnlyOfTheLattice) {
 TEST(KernelDesignCli, KernelsEvalDefaultsToTheDesignDimension) {
   TempDir dir;
   const fs::path line = write_kernel(dir.path, "ln", "line");
-  const CliRun r = run(fmt::format("kernels eval --kernel '{}' --at 0 --format json", line.string()));
+  const CliRun r = run_cli(fmt::format("kernels eval --kernel '{}' --at 0 --format json", line.string()));
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(j["dim"], 1);
   EXPECT_DOUBLE_EQ(j["samples"][0]["w"].get<double>(), 2.0 / 3.0);  // sigma_1 w(0)
-  EXPECT_EQ(json::parse(run("kernels eval --kernel cubic --at 0 --format json").out)["dim"], 2);
+  EXPECT_EQ(json::parse(run_cli("kernels eval --kernel cubic --at 0 --format json").out)["dim"], 2);
 }
 
 // ---- plan ---------------------------------------------------------------------------------------
@@ -364,12 +350,12 @@ TEST(KernelDesignPlan, KernelDirSkipsFilesOfAnotherLatticeAndListsThem) {
   const std::string args = fmt::format(
       "plan --fmax 1000 --distance 17 --max-phase-error 0.1 --kernels cubic --q 1.02 --kernel-dir '{}' --format json",
       kdir.string());
-  const CliRun r = run(args);
+  const CliRun r = run_cli(args);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "plan: warning: " + warning + "\n");
   EXPECT_EQ(json::parse(r.out)["skipped_kernels"][0]["file"], hx.string());
   const CliRun refused =
-      run(fmt::format("plan --fmax 1000 --distance 17 --max-phase-error 0.1 --kernels '{}'", hx.string()));
+      run_cli(fmt::format("plan --fmax 1000 --distance 17 --max-phase-error 0.1 --kernels '{}'", hx.string()));
   EXPECT_EQ(refused.status, 2);
   EXPECT_EQ(refused.err, fmt::format("sphdrp plan: --kernels: '{}' was designed for the hex lattice; the plan uses "
                                      "the square lattice\n",

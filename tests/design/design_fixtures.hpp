@@ -4,13 +4,13 @@
 #include "sphdrp/design/design.hpp"
 #include "sphdrp/lattice/lattice.hpp"
 
-namespace sphdrp::design::test {
+namespace sphdrp::test {
 
-inline DesignRequest line_request() {
-  DesignRequest r;
+inline design::DesignRequest line_request() {
+  design::DesignRequest r;
   r.lattice = LatticeKind::line;
   r.radius = 3.1;
   return r;
 }
 
-}  // namespace sphdrp::design::test
+}  // namespace sphdrp::test

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/test_support.hpp"
+#include "design/design_fixtures.hpp"
 #include "design/invalid_input_of.hpp"
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/errors.hpp"
@@ -82,12 +83,7 @@ void expect_contract(const Kernel& k, int d, double h) {
   EXPECT_TRUE(IsNear(k.derivative(1e-12 * h, h, d), 0.0, 1e-9 * scale / h)) << "W'(0) = 0";
 }
 
-design::DesignRequest line_request() {
-  design::DesignRequest r;
-  r.lattice = LatticeKind::line;
-  r.radius = 3.1;
-  return r;
-}
+using sphdrp::test::line_request;
 
 TEST(Design, LineAbsDesignBeatsTamsSevenPointStencilOnTheSameNeighbours) {
   const auto res = design::design_kernel(line_request());

@@ -16,7 +16,7 @@
 namespace sphdrp::design::detail {
 namespace {
 
-using sphdrp::design::test::line_request;
+using sphdrp::test::line_request;
 
 TEST(Measurement, KernelOfTheVariablesHasTheirDerivativesAtTheLatticeDistances) {
   const DesignRequest r = line_request();

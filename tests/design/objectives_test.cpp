@@ -10,17 +10,13 @@
 #include <cmath>
 #include <numeric>
 
+#include "design/design_fixtures.hpp"
 #include "sphdrp/common/constants.hpp"
 
 namespace sphdrp::design::detail {
 namespace {
 
-DesignRequest line_request() {
-  DesignRequest r;
-  r.lattice = LatticeKind::line;
-  r.radius = 3.1;
-  return r;
-}
+using sphdrp::test::line_request;
 
 DesignRequest square_request() {
   DesignRequest r;

@@ -14,7 +14,7 @@
 namespace sphdrp::design::detail {
 namespace {
 
-using sphdrp::design::test::line_request;
+using sphdrp::test::line_request;
 
 const auto now = [] { return std::chrono::steady_clock::now(); };
 
