@@ -284,8 +284,8 @@ TEST(DuctOut, SymbolicLinksAndTheCurrentDirectory) {
   std::ofstream(work / "precious.txt") << "keep";
   const auto before = contents(work);
   for (const std::string dir : {".", ".."}) {
-    const CliRun r = cli(fmt::format("duct {} --overwrite --out {}", short_duct, dir), tmp,
-                         dir == "." ? work : work / "inner");
+    const CliRun r =
+        cli(fmt::format("duct {} --overwrite --out {}", short_duct, dir), tmp, dir == "." ? work : work / "inner");
     EXPECT_EQ(r.status, 2) << dir;
     EXPECT_TRUE(Contains(r.err, "holds the current directory")) << r.err;
   }
@@ -300,8 +300,7 @@ TEST(DuctOut, OverwriteIsNotATomlKey) {
   const fs::path out = tmp.path / "old";
   fs::create_directory(out);
   std::ofstream(out / "keep") << "keep";
-  const CliRun r =
-      cli(fmt::format("duct {} --config '{}' --out '{}'", short_duct, cfg.string(), out.string()), tmp);
+  const CliRun r = cli(fmt::format("duct {} --config '{}' --out '{}'", short_duct, cfg.string(), out.string()), tmp);
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(Contains(r.err, "key 'overwrite': unknown key")) << r.err;
   EXPECT_EQ(slurp(out / "keep"), "keep");
