@@ -29,21 +29,22 @@ Kernel make_kernel_for(const DesignProblem& pb, const std::vector<double>& p) {
                             pb.model->knots(p));
 }
 
+namespace {
+
+/// The design's resolution criterion (semi- or fully discrete), measured by the one k*dx
+/// measurement of dispersion/resolution.hpp.
+ResolutionCriterion criterion_of(const DesignRequest& r, double cfl) {
+  return ResolutionCriterion{r.criterion, r.tol, pi, r.integrator, cfl, r.accumulated};
+}
+
+}  // namespace
+
 DirectionalMinimum fully_discrete_measure(const DesignProblem& pb, const GradientOperator& op) {
-  const DesignRequest& r = pb.req;
-  return r.accumulated
-             ? fully_discrete_reach_all_directions(op, pb.lattice, r.form, *r.integrator, pb.cfl, r.tol)
-             : fully_discrete_deviating_point_all_directions(op, pb.lattice, r.form, *r.integrator, pb.cfl, r.tol);
+  return criterion_of(pb.req, pb.cfl).measure(op, pb.lattice, pb.req.form);
 }
 
 double measure_kstar(const DesignProblem& pb, const Kernel& k, double qh) {
-  const GradientOperator op = sph_gradient(k, qh, pb.lattice);
-  if (pb.req.integrator) return fully_discrete_measure(pb, op).point.kstar_dx;
-  DeviationSettings s;
-  s.criterion = pb.req.criterion;
-  s.tol = pb.req.tol;
-  if (pb.dim == 1) return deviating_point(op, Vec3{1.0, 0.0, 0.0}, pb.req.form, s).kstar_dx;
-  return deviating_point_all_directions(op, pb.lattice, pb.req.form, s).point.kstar_dx;
+  return criterion_of(pb.req, pb.cfl).measure(sph_gradient(k, qh, pb.lattice), pb.lattice, pb.req.form).point.kstar_dx;
 }
 
 Worst worst_case(const DesignProblem& pb, const std::vector<double>& p) {
@@ -51,18 +52,9 @@ Worst worst_case(const DesignProblem& pb, const std::vector<double>& p) {
   Worst w;
   w.kstar = std::numeric_limits<double>::infinity();
   const std::vector<double> qs = pb.robust ? robust_q_samples(pb.q, *pb.req.robust_q) : std::vector<double>{pb.q};
-  DeviationSettings s;
-  s.criterion = pb.req.criterion;
-  s.tol = pb.req.tol;
+  const ResolutionCriterion rc = criterion_of(pb.req, pb.cfl);
   for (double qh : qs) {
-    const GradientOperator op = sph_gradient(k, qh, pb.lattice);
-    DirectionalMinimum m;
-    if (pb.req.integrator)
-      m = fully_discrete_measure(pb, op);
-    else if (pb.dim == 1)
-      m.point = deviating_point(op, Vec3{1.0, 0.0, 0.0}, pb.req.form, s);
-    else
-      m = deviating_point_all_directions(op, pb.lattice, pb.req.form, s);
+    const DirectionalMinimum m = rc.measure(sph_gradient(k, qh, pb.lattice), pb.lattice, pb.req.form);
     if (m.point.kstar_dx < w.kstar) w = {m.point.kstar_dx, qh, m.theta_deg, m.elevation_deg};
   }
   return w;
@@ -127,23 +119,11 @@ KernelAchieved measure(const Kernel& kernel, double q, const Lattice& lattice, C
   a.tol = tol;
   a.form = sphdrp::to_string(form);
   const GradientOperator op = sph_gradient(kernel, q, lattice);
-  DeviationSettings s;
-  s.criterion = criterion;
-  s.tol = tol;
-  if (integrator) {
-    const DirectionalMinimum m =
-        accumulated ? fully_discrete_reach_all_directions(op, lattice, form, *integrator, cfl, tol)
-                    : fully_discrete_deviating_point_all_directions(op, lattice, form, *integrator, cfl, tol);
-    a.kstar_dx = m.point.kstar_dx;
-    a.theta_deg = m.theta_deg;
-  } else if (lattice.dim() == 1) {
-    a.kstar_dx = deviating_point(op, Vec3{1.0, 0.0, 0.0}, form, s).kstar_dx;
-  } else {
-    const DirectionalMinimum m = deviating_point_all_directions(op, lattice, form, s);
-    a.kstar_dx = m.point.kstar_dx;
-    a.theta_deg = m.theta_deg;
-    a.elevation_deg = m.elevation_deg;
-  }
+  const DirectionalMinimum m =
+      ResolutionCriterion{criterion, tol, pi, integrator, cfl, accumulated}.measure(op, lattice, form);
+  a.kstar_dx = m.point.kstar_dx;
+  a.theta_deg = m.theta_deg;
+  a.elevation_deg = m.elevation_deg;
   a.ppw = points_per_wavelength(a.kstar_dx);  // resolution.hpp; a kernel file stores infinity as 0
   a.max_symbol_norm = max_symbol_norm(op, lattice);
   if (integrator) a.cfl_limit = stability_limit_cfl(*integrator, a.max_symbol_norm);
