@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sphdrp/api/analysis.hpp"
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/errors.hpp"
 
@@ -32,18 +33,11 @@ const FieldTable<DesignOptions>& design_fields() {
                     {}};
     auto add = [&](FieldInfo info, auto member) { t.fields.push_back(bind<R>(std::move(info), member)); };
     add(
-        {.name = "dim",
-         .help = "dimension",
-         .range = "an integer in 1..3",
-         .default_note = "1, or the dimension of `lattice`"},
-        [](auto& r) -> auto& { return r.dim; });
+        dim_option("1, or the dimension of `lattice`"), [](auto& r) -> auto& { return r.dim; });
+    FieldInfo lattice = lattice_option("line|square|cubic by `dim`");
+    lattice.choices = {"line", "square", "hex", "cubic"};
     add(
-        {.name = "lattice",
-         .help = "lattice",
-         .range = "line, square, hex, cubic",
-         .choices = {"line", "square", "hex", "cubic"},
-         .default_note = "line|square|cubic by `dim`"},
-        [](auto& r) -> auto& { return r.lattice; });
+        std::move(lattice), [](auto& r) -> auto& { return r.lattice; });
     add(
         {.name = "radius", .help = "support radius R = kappa h in units of dx", .range = "in (1, 6]"},
         [](auto& r) -> auto& { return r.radius; });

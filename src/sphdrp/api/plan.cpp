@@ -371,14 +371,9 @@ const FieldTable<PlanRequest>& plan_fields() {
          .default_note = "required"},
         [](auto& r) -> auto& { return r.max_phase_error; });
     add(
-        {.name = "dim", .help = "dimension", .range = "an integer in 1..3", .default_note = "2"},
-        [](auto& r) -> auto& { return r.dim; });
+        dim_option("2"), [](auto& r) -> auto& { return r.dim; });
     add(
-        {.name = "lattice",
-         .help = "lattice",
-         .range = "line, square, hex, cubic",
-         .default_note = "line|square|cubic by `dim`"},
-        [](auto& r) -> auto& { return r.lattice; });
+        lattice_option("line|square|cubic by `dim`"), [](auto& r) -> auto& { return r.lattice; });
     add(
         {.name = "kernels",
          .help = "kernels to enumerate, comma-separated: built-in names (each with and without the first-moment "
