@@ -194,7 +194,7 @@ TEST_P(DuctSignal, StopsAtTheNextStepWithTheRecordSoFar) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, DuctSignal, ::testing::Values(SIGTERM, SIGINT),
-                         [](const auto& info) { return std::string(info.param == SIGINT ? "SIGINT" : "SIGTERM"); });
+                         [](const auto& p) { return std::string(p.param == SIGINT ? "SIGINT" : "SIGTERM"); });
 
 // ---- --out and --overwrite --------------------------------------------------------------------
 
