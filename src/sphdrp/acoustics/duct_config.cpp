@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sphdrp/acoustics/duct_scene.hpp"
 #include "sphdrp/common/errors.hpp"
 #include "sphdrp/kernels/kernel.hpp"
 
@@ -54,6 +55,22 @@ Precision parse_precision(const std::string& name, std::string_view option) {
   throw invalid_input(std::string(option), fmt::format("unknown '{}'; valid: double, single", name));
 }
 
+SourceKind parse_source_kind(const std::string& name) {
+  if (name == "gaussian") return SourceKind::gaussian;
+  if (name == "tone-burst") return SourceKind::tone_burst;
+  throw invalid_input("source", fmt::format("unknown '{}'; valid: gaussian, tone-burst", name));
+}
+
+std::string to_string(SourceKind k) { return k == SourceKind::gaussian ? "gaussian" : "tone-burst"; }
+
+double DuctConfig::source_spectrum_at_nyquist() const {
+  if (source == SourceKind::gaussian) {  // the closed form, as before the tone burst
+    const double w = sphdrp::pi / dt;
+    return std::exp(-w * w / (4.0 * bandwidth * bandwidth));
+  }
+  return pulse_of(*this).spectrum_at_nyquist(dt);
+}
+
 std::string to_string(Precision p) { return p == Precision::double_precision ? "double" : "single"; }
 
 DuctConfig closed_box(double length, double height) {
@@ -86,6 +103,8 @@ double DuctConfig::effective_t_end() const {
   if (t_end) return *t_end;
   double xmax = 0.0;
   for (const auto& p : effective_probes()) xmax = std::max(xmax, p.x);
+  if (source == SourceKind::tone_burst)  // the burst's end, plus two periods for the dispersive tail
+    return source_delay() + xmax / c0 + (burst_cycles() + 2.0) / burst_frequency();
   return 2.0 * source_delay() + xmax / c0 + 1.0 / bandwidth;
 }
 
@@ -104,6 +123,22 @@ void validate(const DuctConfig& c) {
     if (!(*c.t0 >= 0.0) || !std::isfinite(*c.t0))
       throw invalid_input("t0", fmt::format("{} must be finite and >= 0", *c.t0));
   }
+  if (c.source == SourceKind::gaussian) {
+    if (c.frequency) throw invalid_input("frequency", "needs `source` tone-burst");
+    if (c.cycles) throw invalid_input("cycles", "needs `source` tone-burst");
+  } else {
+    const double nyquist = 0.5 / c.dt;
+    if (const double f = c.burst_frequency(); !(f > 0.0) || !std::isfinite(f) || !(f < nyquist))
+      throw invalid_input(
+          "frequency", fmt::format("{} must be finite, > 0 and below the step's Nyquist frequency 1/(2 dt) = {:.6g} Hz",
+                                   f, nyquist));
+    if (const int n = c.burst_cycles(); n < 1 || n > 1000)
+      throw invalid_input("cycles", fmt::format("{} is outside 1..1000", n));
+    if (c.x_boundary == XBoundary::walls)
+      throw invalid_input("source", "tone-burst needs the duct's inflow zone, not `closed`");
+  }
+  if (c.correction != Correction::none && c.op != OperatorKind::assembled)
+    throw invalid_input("correction", "first-moment needs `operator` assembled");
   if (c.t_end) require_positive("t_end", *c.t_end);
   if (!(c.blowup_factor > 1.0) || !std::isfinite(c.blowup_factor))
     throw invalid_input("blowup_factor", fmt::format("{} must be finite and > 1", c.blowup_factor));
@@ -137,7 +172,8 @@ const FieldTable<DuctConfig>& duct_fields() {
   static const FieldTable<C> tbl = [] {
     FieldTable<C> t{
         "duct",
-        "2D linearised-Euler SPH duct (Section 5, Figure 6): a Gaussian pulse between mirror walls into a PML; per "
+        "2D linearised-Euler SPH duct (Section 5, Figure 6): a Gaussian pulse (or a tone burst: `source`) between "
+        "mirror walls into a PML; per "
         "probe rel_l2_error against the exact pulse and prediction_rel_diff against the dispersion analysis. "
         "Defaults: Table 1 (dx 0.03 m, cubic, q 1.02, dt 4.4e-5 s), duct 6 m x 0.3 m, 20 PML layers. Exit status 3: "
         "the run blew up (see `blowup_factor`); the outputs so far are written, marked \"complete\": false",
@@ -270,14 +306,51 @@ const FieldTable<DuctConfig>& duct_fields() {
     add(
         {.name = "c0", .help = "sound speed (m/s)", .range = "> 0"}, [](auto& c) -> auto& { return c.c0; });
     add(
-        {.name = "amplitude", .help = "pulse amplitude A (Pa)", .range = "> 0"},
+        {.name = "amplitude", .help = "source amplitude A (Pa)", .range = "> 0"},
         [](auto& c) -> auto& { return c.amplitude; });
     add(
-        {.name = "bandwidth", .help = "pulse bandwidth B (1/s) of p = A exp(-(B (t - t0 - x/c0))^2)", .range = "> 0"},
+        {.name = "bandwidth",
+         .help = "Gaussian bandwidth B (1/s) of p = A exp(-(B (t - t0 - x/c0))^2); `source` gaussian only",
+         .range = "> 0"},
         [](auto& c) -> auto& { return c.bandwidth; });
     add(
-        {.name = "t0", .help = "pulse delay (s)", .range = ">= 0", .default_note = "4.5 / B"},
+        {.name = "t0",
+         .help = "source delay (s)",
+         .range = "finite >= 0",
+         .default_note = "4.5 / B (gaussian), 0 (tone-burst)"},
         [](auto& c) -> auto& { return c.t0; });
+    add_custom(
+        {.name = "source",
+         .type = FieldType::text,
+         .help = "incident signal: gaussian (A exp(-(B (t - t0 - x/c0))^2)) | tone-burst (A sin(2 pi F tau) 0.5 (1 - "
+                 "cos(2 pi F tau / N)) for 0 <= tau = t - x/c0 - t0 <= N/F, else 0)",
+         .range = "gaussian, tone-burst",
+         .choices = {"gaussian", "tone-burst"},
+         .default_value = "gaussian"},
+        [](C& c, const Value& v) { c.source = parse_source_kind(detail::to_text(v, {.name = "source"})); },
+        [](const C& c) { return FieldJson(to_string(c.source)); });
+    add(
+        {.name = "frequency",
+         .help = "tone burst frequency F (Hz); `source` tone-burst only",
+         .range = "finite > 0 and < 1/(2 dt)",
+         .default_note = "500 with `source` tone-burst"},
+        [](auto& c) -> auto& { return c.frequency; });
+    add(
+        {.name = "cycles",
+         .help = "tone burst length N in cycles of F; `source` tone-burst only",
+         .range = "an integer in 1..1000",
+         .default_note = "4 with `source` tone-burst"},
+        [](auto& c) -> auto& { return c.cycles; });
+    add_custom(
+        {.name = "correction",
+         .type = FieldType::text,
+         .help = "gradient correction of the pressure gradient and the velocity divergence: none | first-moment "
+                 "(Bonet & Lok: M^-1 applied per particle; assembled operator only)",
+         .range = "none, first-moment",
+         .choices = {"none", "first-moment"},
+         .default_value = "none"},
+        [](C& c, const Value& v) { c.correction = parse_correction(detail::to_text(v, {.name = "correction"})); },
+        [](const C& c) { return FieldJson(to_string(c.correction)); });
     add(
         {.name = "blowup_factor",
          .help = "stop when max |p| exceeds this many times A or a field is non-finite (checked every 16 steps)",
@@ -454,6 +527,10 @@ DuctConfig resolve_config(const Given& given) {
     if (name == "config") set = apply_toml_file(c, detail::to_text(value, {.name = "config"}));
   duct_fields().apply(c, given);
   for (const auto& [name, value] : given) set.push_back(name);
+  if (c.source == SourceKind::tone_burst && std::find(set.begin(), set.end(), "bandwidth") != set.end())
+    throw invalid_input("bandwidth",
+                        "applies to `source` gaussian only (the tone burst's spectrum is set by `frequency` and "
+                        "`cycles`)");
   validate(c);  // the values given first, as named; then what the kernel file changes
   apply_kernel_design(c, set);
   validate(c);

@@ -9,6 +9,14 @@
 // so the centre probe (3 m, 0.15 m) sits about 9 duct heights and 8 pulse widths (c0/B =
 // 0.34 m) downstream of the inflow zone. t0 = 4.5/B: at t = 0 the source is
 // exp(-20.25) = 1.6e-9 of A everywhere in the duct (x >= 0), so the pulse starts from rest.
+//
+// Source kinds (`source`, duct_scene.hpp IncidentPulse):
+//  - gaussian (default): p = A exp(-(B (t - t0 - x/c0))^2), t0 default 4.5 / B;
+//  - tone-burst: a Hann-windowed sine of N = `cycles` cycles of F = `frequency` Hz,
+//      p = A sin(2 pi F tau) w(tau),  w(tau) = 0.5 (1 - cos(2 pi F tau / N))
+//    for 0 <= tau = t - x/c0 - t0 <= N/F, else 0; t0 default 0 (at t = 0 the burst has not
+//    entered the duct: tau < 0 at every particle). Defaults F = 500 Hz, N = 4. `frequency` and
+//    `cycles` are refused without `source` tone-burst, `bandwidth` with it (resolve_config).
 
 #include <cmath>
 #include <filesystem>
@@ -19,6 +27,7 @@
 
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/fields.hpp"
+#include "sphdrp/dispersion/gradient_operator.hpp"
 #include "sphdrp/dispersion/time_integrator.hpp"
 
 namespace sphdrp::acoustics {
@@ -39,6 +48,12 @@ enum class Precision { double_precision, single_precision };
 /// "double" or "single". Throws invalid_input on parameter `option`.
 [[nodiscard]] Precision parse_precision(const std::string& name, std::string_view option = "precision");
 [[nodiscard]] std::string to_string(Precision p);
+
+/// The incident signal the inflow zone imposes (see the top of this file).
+enum class SourceKind { gaussian, tone_burst };
+/// "gaussian" or "tone-burst". Throws invalid_input on "source".
+[[nodiscard]] SourceKind parse_source_kind(const std::string& name);
+[[nodiscard]] std::string to_string(SourceKind k);
 
 /// Boundaries of the scene. The duct (inflow zone on the left, PML on the right, mirror walls
 /// above and below) is the paper's scene; the periodic variants exist for the tests
@@ -96,7 +111,12 @@ struct DuctConfig {
   double c0 = 340.0;          ///< m/s
   double amplitude = 0.5;     ///< A (Pa)
   double bandwidth = 1000.0;  ///< B (1/s)
-  std::optional<double> t0;   ///< source delay (s); default 4.5 / B
+  std::optional<double> t0;   ///< source delay (s); default 4.5 / B (gaussian), 0 (tone burst)
+  SourceKind source = SourceKind::gaussian;
+  std::optional<double> frequency;  ///< tone burst F (Hz); default 500 (tone burst only)
+  std::optional<int> cycles;        ///< tone burst N; default 4 (tone burst only)
+  /// First-moment (Bonet & Lok) correction of the duct's operators (duct_operator.hpp).
+  Correction correction = Correction::none;
   XBoundary x_boundary = XBoundary::duct;
   YBoundary y_boundary = YBoundary::walls;
   /// Set by resolve_config for a kernel file (summary.json "design").
@@ -105,15 +125,17 @@ struct DuctConfig {
   /// (resolve_config; the CLI prints them, Python warns, summary.json "warnings").
   std::vector<std::string> warnings;
 
-  [[nodiscard]] double source_delay() const { return t0.value_or(4.5 / bandwidth); }
-  /// The pulse's spectrum exp(-omega^2 / 4 B^2) at the step's Nyquist frequency omega = pi/dt,
-  /// relative to its peak. The inflow zone imposes the pulse at the step times, so what lies
-  /// above pi/dt folds back below it: at 1e-4 or more the imposed signal is visibly aliased
-  /// (the CLI warns; summary.json "source_spectrum_at_nyquist"). Table 1: e^-1274.
-  [[nodiscard]] double source_spectrum_at_nyquist() const {
-    const double w = sphdrp::pi / dt;
-    return std::exp(-w * w / (4.0 * bandwidth * bandwidth));
+  [[nodiscard]] double source_delay() const {
+    return t0.value_or(source == SourceKind::gaussian ? 4.5 / bandwidth : 0.0);
   }
+  [[nodiscard]] double burst_frequency() const { return frequency.value_or(500.0); }
+  [[nodiscard]] int burst_cycles() const { return cycles.value_or(4); }
+  /// The source's amplitude spectrum |S(omega)| at the step's Nyquist frequency omega = pi/dt,
+  /// relative to its peak (IncidentPulse::spectrum): exp(-omega^2 / 4 B^2) for the Gaussian.
+  /// The inflow zone imposes the pulse at the step times, so what lies above pi/dt folds back
+  /// below it: at 1e-4 or more the imposed signal is visibly aliased (the CLI warns;
+  /// summary.json "source_spectrum_at_nyquist"). Table 1: e^-1274.
+  [[nodiscard]] double source_spectrum_at_nyquist() const;
   /// The probes actually used (the default centre probe when none is given).
   [[nodiscard]] std::vector<ProbePosition> effective_probes() const;
   /// End time actually used.
@@ -126,7 +148,9 @@ struct DuctConfig {
 
 /// Checks every value; throws invalid_input naming the parameter
 /// ("--dx: -1 must be finite and > 0"). Probes must lie inside the duct (0 <= x <= length,
-/// 0 <= y <= height).
+/// 0 <= y <= height). `frequency` / `cycles` need `source` tone-burst; the tone burst needs
+/// 0 < frequency < 1/(2 dt), cycles in 1..1000 and the duct (not `closed`); the first-moment
+/// correction needs the assembled operator.
 void validate(const DuctConfig& config);
 
 /// The options of `sphdrp duct` (common/fields.hpp): the command line's options, the Python

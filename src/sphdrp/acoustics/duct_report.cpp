@@ -27,7 +27,7 @@ double peak_time(const std::vector<double>& t, const std::vector<double>& f, std
 
 DuctAnalysis analyse(const DuctSolver& solver, const RunResult& run) {
   const DuctConfig& c = solver.config();
-  const GaussianPulse& pulse = solver.pulse();
+  const IncidentPulse& pulse = solver.pulse();
   const DuctScene& s = solver.scene();
   const DiscreteDispersion disp(solver.symbol_operator(), c.integrator, c.dx, c.dt, c.c0);
   DuctAnalysis a;
@@ -44,8 +44,8 @@ DuctAnalysis analyse(const DuctSolver& solver, const RunResult& run) {
     m.distance = ps.x - s.inflow_edge();
     std::vector<double> pp = s.periodic_x() || s.closed() ? pe : predict_signal(pe, c.dt, m.distance, c.c0, disp);
     const double tc = pulse.arrival(ps.x);
-    m.window_begin = tc - pulse.t0;
-    m.window_end = tc + pulse.t0;
+    m.window_begin = tc - pulse.half_width();
+    m.window_end = tc + pulse.half_width();
     double e2 = 0.0, ref2 = 0.0, d2 = 0.0, pr2 = 0.0, pmax = 0.0, emax = 0.0;
     std::size_t b = n, e = 0;
     for (std::size_t k = 0; k < n; ++k) {
@@ -72,7 +72,7 @@ DuctAnalysis analyse(const DuctSolver& solver, const RunResult& run) {
       m.left_going_max = std::max(m.left_going_max, 0.5 * std::abs(ps.p[k] - c.rho0 * c.c0 * ps.u[k]));
     refl = std::max(refl, m.left_going_max / c.amplitude);
     // Earliest return of the pulse's tail from the PML entrance, plus its duration.
-    const double t_return = pulse.t0 + (2.0 * s.duct_length() - ps.x) / c.c0 + pulse.t0;
+    const double t_return = pulse.arrival(2.0 * s.duct_length() - ps.x) + pulse.half_width();
     if (t_end < t_return) covered = false;
     a.metrics.push_back(m);
     a.p_exact.push_back(std::move(pe));
@@ -103,10 +103,10 @@ std::string probe_csv(const RunResult& run, const DuctAnalysis& a, std::size_t p
 }
 
 std::string dispersion_csv(const DuctAnalysis& a, double dx) {
-  std::string out = "omega,f_hz,kdx,c_measured,c_theory,weight\n";
+  std::string out = "omega,f_hz,kdx,c_measured,c_theory,weight,phase,ambiguous\n";
   for (const auto& d : a.dispersion)
-    out += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}\n", d.omega, d.omega / (2.0 * pi), d.kdx_theory,
-                       d.c_measured, d.c_theory, d.weight);
+    out += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.12g},{}\n", d.omega, d.omega / (2.0 * pi),
+                       d.kdx_theory, d.c_measured, d.c_theory, d.weight, d.phase, d.ambiguous ? 1 : 0);
   (void)dx;
   return out;
 }
@@ -145,7 +145,14 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
        "weights V_j grad_i W_ij from sph_gradient, assembled once into CSR (assembled) or "
        "re-evaluated per pair and step with rebuilt neighbour lists (naive)"},
       {"walls", "mirrored ghost particles at y = 0 and y = ny dx: p even, v odd, u even"},
-      {"source", "p = A exp(-(B (t - t0 - x/c0))^2), u = p / (rho0 c0), imposed exactly in the inflow zone"},
+      {"source", c.source == SourceKind::gaussian
+                     ? "p = A exp(-(B (t - t0 - x/c0))^2), u = p / (rho0 c0), imposed exactly in the inflow zone"
+                     : "p = A sin(2 pi F tau) 0.5 (1 - cos(2 pi F tau / N)) for 0 <= tau = t - x/c0 - t0 <= N/F, "
+                       "else 0; u = p / (rho0 c0), imposed exactly in the inflow zone"},
+      {"correction", c.correction == Correction::none
+                         ? "none"
+                         : "first-moment (Bonet & Lok): grad_i W_ij -> M_i^-T grad_i W_ij, M_i = sum_j V_j (x_j - "
+                           "x_i) (x) grad_i W_ij over real and ghost particles, in the gradient and the divergence"},
       {"inflow_zone", "first ceil(kappa q) columns (at least one support)"},
       {"pml",
        "Berenger split field normal to x, sigma = alpha (c0/dx) (xi/L)^m, exponential time differencing "
@@ -155,7 +162,8 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
        "FFT of p_exact at the probe times exp(-i (k_num - omega/c0) d - alpha d), k_num from "
        "ModifiedWavenumber along x and the integrator's discrete phase, d = x - x_e, x_e the inflow zone's last "
        "column"},
-      {"window", "t_c - t0 <= t <= t_c + t0, t_c = t0 + x/c0"}};
+      {"window", c.source == SourceKind::gaussian ? "t_c - t0 <= t <= t_c + t0, t_c = t0 + x/c0"
+                                                  : "t0 + x/c0 <= t <= t0 + x/c0 + N/F (the burst's support)"}};
   if (s.closed())
     j["conventions"]["closed_box"] =
         "mirror walls on all four sides (TOML closed = true), no inflow zone, no PML; "
@@ -189,7 +197,14 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
   j["dt_limit"] = st.dt_limit;
   j["max_symbol_norm"] = st.max_symbol_norm;
   j["stable"] = st.stable();
-  j["source"] = {{"A", solver.pulse().amplitude}, {"B", solver.pulse().bandwidth}, {"t0", solver.pulse().t0}};
+  if (const IncidentPulse& src = solver.pulse(); src.kind == SourceKind::gaussian)
+    j["source"] = {{"kind", to_string(src.kind)}, {"A", src.amplitude}, {"B", src.bandwidth}, {"t0", src.t0}};
+  else
+    j["source"] = {{"kind", to_string(src.kind)},
+                   {"A", src.amplitude},
+                   {"t0", src.t0},
+                   {"frequency_hz", src.frequency},
+                   {"cycles", src.cycles}};
   json probes = json::array();
   for (std::size_t i = 0; i < run.probes.size(); ++i) {
     const auto& p = run.probes[i];
@@ -250,7 +265,7 @@ std::string vtu_snapshot(const DuctSolver& solver) {
   out += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"region\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) out += fmt::format("{}\n", static_cast<int>(vtk_region(s, i)));
   if (!s.closed()) {
-    const GaussianPulse& pulse = solver.pulse();
+    const IncidentPulse& pulse = solver.pulse();
     const double t = solver.time();
     out += "</DataArray>\n<DataArray type=\"Float64\" Name=\"p_exact\" format=\"ascii\">\n";
     for (std::size_t i = 0; i < n; ++i) out += fmt::format("{:.9g}\n", pulse.pressure(t, s.x(s.column(i))));

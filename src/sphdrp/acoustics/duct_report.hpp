@@ -4,7 +4,8 @@
 // Writing the files (atomically) is the caller's business.
 //
 // Per probe at the particle position x (the particle nearest to the requested point):
-//  - the pulse window: t in [t_c - t0, t_c + t0], t_c = t0 + x/c0 the exact arrival;
+//  - the pulse window: t in [t_c - t0, t_c + t0], t_c = t0 + x/c0 the exact arrival (Gaussian);
+//    for the tone burst its support [t0 + x/c0, t0 + x/c0 + N/F] (IncidentPulse::half_width);
 //  - rel_l2_error = ||p - p_exact|| / ||p_exact|| over the window (the discrete 2-norm);
 //  - peak_error = (max p - max p_exact) / max p_exact;
 //  - arrival_shift = t_peak(p) - t_peak(p_exact), peaks located by a parabola through the
@@ -53,7 +54,13 @@ struct DuctAnalysis {
 
 /// Columns t,p,p_exact,p_predicted,u,v.
 [[nodiscard]] std::string probe_csv(const RunResult& run, const DuctAnalysis& analysis, std::size_t probe);
-/// Columns omega,f_hz,kdx,c_measured,c_theory,weight (speeds as ratios to c0).
+/// dispersion_measured.csv (prediction.hpp measure_phase_speed; probes 0 and 1), one row per
+/// FFT bin up to the last of weight >= 1e-3:
+///   omega (rad/s), f_hz, kdx (the analysis's k_num dx), c_measured and c_theory (phase speeds
+///   as ratios to c0), weight (|P1| / max |P1|), phase (rad: the unwrapped arg(P1 conj(P2)) =
+///   k_num d, d the probes' distance; c_measured = omega d / (phase c0)), ambiguous (1: the
+///   phase may be off by a multiple of 2 pi there: weight < 1e-3, or an unwrapping step above
+///   pi/2 at or below this frequency; 0 otherwise).
 [[nodiscard]] std::string dispersion_csv(const DuctAnalysis& analysis, double dx);
 /// summary.json: inputs, conventions, scene, stability, run figures, source and per-probe metrics;
 /// "complete" (false after a blow-up, then "stopped_reason" says why and where, else null) and
@@ -67,7 +74,7 @@ enum class Region : unsigned char { duct = 0, inflow_zone = 1, pml = 2 };
 [[nodiscard]] Region vtk_region(const DuctScene& scene, std::size_t particle);
 /// A ParaView .vtu (ASCII unstructured grid of vertices) at the solver's time with the point
 /// fields p, u = (u, v, 0), region (0 duct, 1 inflow zone, 2 PML: vtk_region) and, unless the
-/// scene is a closed box, p_exact: the incident pulse A exp(-(B (t - t0 - x/c0))^2) at the
+/// scene is a closed box, p_exact: the incident signal (IncidentPulse::pressure) at the
 /// particle's x (in the PML the undamped pulse, what would be there without the layer; mask
 /// it with region).
 [[nodiscard]] std::string vtu_snapshot(const DuctSolver& solver);

@@ -6,17 +6,74 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/errors.hpp"
 
 namespace sphdrp::acoustics {
 
-double GaussianPulse::pressure(double t, double x) const {
-  const double a = bandwidth * (t - t0 - x / c0);
-  return amplitude * std::exp(-a * a);
+double IncidentPulse::pressure(double t, double x) const {
+  if (kind == SourceKind::gaussian) {
+    const double a = bandwidth * (t - t0 - x / c0);
+    return amplitude * std::exp(-a * a);
+  }
+  const double tau = t - x / c0 - t0;
+  if (!(tau >= 0.0) || tau > cycles / frequency) return 0.0;
+  const double phase = 2.0 * pi * frequency * tau;
+  return amplitude * std::sin(phase) * 0.5 * (1.0 - std::cos(phase / cycles));
 }
 
-GaussianPulse pulse_of(const DuctConfig& c) {
-  return GaussianPulse{c.amplitude, c.bandwidth, c.source_delay(), c.c0, c.rho0};
+std::complex<double> IncidentPulse::spectrum(double omega) const {
+  using complex = std::complex<double>;
+  const complex delay = std::polar(1.0, -omega * t0);
+  if (kind == SourceKind::gaussian)
+    return amplitude * std::sqrt(pi) / bandwidth * std::exp(-omega * omega / (4.0 * bandwidth * bandwidth)) * delay;
+  const double T = cycles / frequency;
+  auto s_m = [&](int m) -> complex {
+    if (m <= 0) return 0.0;  // sin(0 tau) = 0 (N = 1)
+    const double a = 2.0 * pi * frequency * m / cycles;
+    const double xarg = 0.5 * (omega - a) * T;
+    const double sinc = std::abs(xarg) < 1e-8 ? 1.0 - xarg * xarg / 6.0 : std::sin(xarg) / xarg;
+    const double sign = m % 2 == 0 ? 1.0 : -1.0;
+    return complex(0.0, -T) * sign * std::polar(1.0, -0.5 * omega * T) * (a / (a + omega)) * sinc;
+  };
+  return amplitude * delay * (0.5 * s_m(cycles) - 0.25 * s_m(cycles + 1) - 0.25 * s_m(cycles - 1));
+}
+
+double IncidentPulse::spectrum_at_nyquist(double dt) const {
+  const double w_nyquist = pi / dt;
+  if (kind == SourceKind::gaussian) return std::exp(-w_nyquist * w_nyquist / (4.0 * bandwidth * bandwidth));
+  // The peak of |S|: near 2 pi F (between the window's first zeros); a grid, then golden section.
+  const double top = 4.0 * pi * frequency * (cycles + 1.0) / cycles;
+  const int n = 2000;
+  double best_w = 0.0, best = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double w = top * i / n;
+    if (const double v = std::abs(spectrum(w)); v > best) {
+      best = v;
+      best_w = w;
+    }
+  }
+  double lo = std::max(0.0, best_w - top / n), hi = best_w + top / n;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 80; ++it) {
+    const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+    if (std::abs(spectrum(a)) > std::abs(spectrum(b)))
+      hi = b;
+    else
+      lo = a;
+  }
+  best = std::max(best, std::abs(spectrum(0.5 * (lo + hi))));
+  return std::abs(spectrum(w_nyquist)) / best;
+}
+
+IncidentPulse pulse_of(const DuctConfig& c) {
+  IncidentPulse p{c.amplitude, c.bandwidth, c.source_delay(), c.c0, c.rho0};
+  p.kind = c.source;
+  if (c.source == SourceKind::tone_burst) {
+    p.frequency = c.burst_frequency();
+    p.cycles = c.burst_cycles();
+  }
+  return p;
 }
 
 DuctScene::DuctScene(const DuctConfig& c, double support_dx) : dx_(c.dx) {

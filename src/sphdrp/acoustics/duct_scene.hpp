@@ -22,6 +22,7 @@
 //   every particle sees a full lattice neighbourhood: sum_j V_j grad_i W_ij = 0 (Eq. 9), the
 //   gradient of a constant is 0 and the mean pressure (the k = 0 mode) is conserved.
 
+#include <complex>
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -30,20 +31,46 @@
 
 namespace sphdrp::acoustics {
 
-/// The incident Gaussian pulse, Eq. 22 of the paper read as (docs/references.md)
-///   p(t, x) = A exp(-(B (t - t0 - x/c0))^2),   u = p / (rho0 c0),   v = 0.
-struct GaussianPulse {
+/// The incident signal (a plane wave along x), u = p / (rho0 c0), v = 0:
+///  - SourceKind::gaussian, Eq. 22 of the paper read as (docs/references.md)
+///      p(t, x) = A exp(-(B (t - t0 - x/c0))^2);
+///  - SourceKind::tone_burst, N cycles of a sine of F Hz under a Hann window,
+///      p(t, x) = A sin(2 pi F tau) 0.5 (1 - cos(2 pi F tau / N)),  tau = t - x/c0 - t0,
+///    for 0 <= tau <= N/F and 0 outside; it starts and ends with p, dp/dt and d2p/dt2 = 0.
+struct IncidentPulse {
   double amplitude = 0.5;
-  double bandwidth = 1000.0;
+  double bandwidth = 1000.0;  ///< B (gaussian)
   double t0 = 4.5e-3;
   double c0 = 340.0;
   double rho0 = 1.293;
+  SourceKind kind = SourceKind::gaussian;
+  double frequency = 0.0;  ///< F (Hz, tone burst)
+  int cycles = 0;          ///< N (tone burst)
 
   [[nodiscard]] double pressure(double t, double x) const;
   [[nodiscard]] double velocity(double t, double x) const { return pressure(t, x) / (rho0 * c0); }
-  /// Time at which the peak passes x.
-  [[nodiscard]] double arrival(double x) const { return t0 + x / c0; }
+  /// The signal's centre at x: the Gaussian's peak t0 + x/c0; the burst's middle t0 + x/c0 + N/(2F).
+  [[nodiscard]] double arrival(double x) const {
+    return t0 + x / c0 + (kind == SourceKind::gaussian ? 0.0 : half_width());
+  }
+  /// Half the signal's duration: t0 for the Gaussian (where it is e^-20 of A at the default
+  /// t0 = 4.5/B), N/(2F) for the burst (its support). The analysis window at x is
+  /// arrival(x) +- half_width() (duct_report.hpp).
+  [[nodiscard]] double half_width() const { return kind == SourceKind::gaussian ? t0 : 0.5 * cycles / frequency; }
+  /// The spectrum at x = 0, S(omega) = int p(t, 0) e^{-i omega t} dt (omega >= 0):
+  ///   gaussian:   A sqrt(pi)/B exp(-omega^2 / 4 B^2) e^{-i omega t0};
+  ///   tone burst: A e^{-i omega t0} [S_N(omega)/2 - S_{N+1}(omega)/4 - S_{N-1}(omega)/4], where
+  ///     S_m(omega) = int_0^T sin(a_m tau) e^{-i omega tau} dtau, a_m = 2 pi F m / N, T = N/F
+  ///                = -i T (-1)^m e^{-i omega T/2} a_m/(a_m + omega) sinc((omega - a_m) T/2)
+  ///   (a_m T = 2 pi m; sinc x = sin x / x), since sin(a tau) w(tau) = sin(a_N tau)/2 -
+  ///   (sin(a_{N+1} tau) + sin(a_{N-1} tau))/4.
+  [[nodiscard]] std::complex<double> spectrum(double omega) const;
+  /// |S(pi/dt)| / max_omega |S(omega)| (the maximum of the burst's |S| located on a grid of
+  /// [0, 4 pi F (N+1)/N] and refined by golden section).
+  [[nodiscard]] double spectrum_at_nyquist(double dt) const;
 };
+/// The name of the structure before the tone burst.
+using GaussianPulse = IncidentPulse;
 
 /// Where a lattice site (ix, iy), possibly outside the particle block, takes its values from:
 /// the real particle `index` and the signs of the velocity components (mirror images).
@@ -114,7 +141,7 @@ class DuctScene {
 [[nodiscard]] std::vector<double> gaussian_bump(const DuctScene& scene, double amplitude, double xc, double yc,
                                                 double width);
 
-/// The pulse of a configuration.
-[[nodiscard]] GaussianPulse pulse_of(const DuctConfig& config);
+/// The incident signal of a configuration (its source kind and parameters).
+[[nodiscard]] IncidentPulse pulse_of(const DuctConfig& config);
 
 }  // namespace sphdrp::acoustics

@@ -109,8 +109,8 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFile
     say(fmt::format(
         "duct: warning: the pulse's spectrum at the step's Nyquist frequency 1/(2 dt) = {:.4g} Hz is {:.2g} "
         "of its peak: the inflow zone, sampled at the steps, aliases it into the band (lower the config's "
-        "bandwidth, or --dt)",
-        0.5 / c.dt, alias));
+        "{}, or --dt)",
+        0.5 / c.dt, alias, c.source == ac::SourceKind::gaussian ? "bandwidth" : "frequency, raise its cycles"));
   const auto t_setup = std::chrono::steady_clock::now();
   ac::DuctSolver solver(c);
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
