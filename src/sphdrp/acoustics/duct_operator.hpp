@@ -15,6 +15,23 @@
 //   Gx, Gy:  (grad p)_i = sum_m G_im p_m,     G_im = sum_{j -> m} w_j + delta_im sum_j w_j
 //   Dx, Dy:  (div u)_i  = sum_m Dx_im u_m + Dy_im v_m,
 //            Dx_im = sum_{j -> m} s_u(j) w_jx - delta_im sum_j w_jx   (s = -1 for a mirror)
+// First-moment correction (DuctConfig::correction, Bonet & Lok 1999; the analysis's
+// Correction::first_moment, dispersion/gradient_operator.hpp): every kernel gradient of row i
+// becomes grad_i W_ij -> M_i^-T grad_i W_ij with
+//   M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij      (real and ghost particles j),
+// in BOTH operators: the pressure gradient (Eq. 12) and the velocity divergence (Eq. 11). Both,
+// because the fully discrete dispersion relation is the product of the two symbols
+// (nu = c0 dt kbar / dx with kbar from one operator applied twice): correcting one only would
+// give a scheme whose symbol the analysis (first_moment_corrected, one Ghat for both) does not
+// describe, and the leapfrog's invariant needs D = -G^T, which the same weights in both keep.
+// M_i depends on the positions only. The ghosts of the walls and of the backing sit on the
+// continued lattice (x_j = x_i + o_j dx for every offset o_j, duct_scene.hpp), the PML changes
+// sigma and not the particles, and no active particle's support leaves the scene (the inflow
+// zone is one support wide), so M_i = sum_j o_j (x) w_j = GradientOperator::first_moment() at
+// EVERY active particle, walls and PML included: the corrected operator is the assembly of
+// first_moment_corrected(op) (the solver passes it as `op`). What the correction does not give
+// near a wall is exactness for fields the mirror changes (p linear in y is mirrored even).
+// The naive operator has no correction (refused by validate()).
 // NaiveOperator is the baseline of a moving-particle SPH code: at every evaluation it rebuilds
 // the ghost particles and a cell linked list, and evaluates the kernel for every pair.
 // The two agree to round-off (tests/acoustics).

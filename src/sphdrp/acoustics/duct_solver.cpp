@@ -72,7 +72,9 @@ double max_pml_sigma_dt(const DuctConfig& c, const DuctScene& s) {
 DuctSolver::DuctSolver(const DuctConfig& config) : config_(config), kernel_(resolve_kernel_or_throw(config.kernel)) {
   validate(config_);
   if (!kernel_.supports_dim(2)) throw invalid_input("kernel", fmt::format("'{}' is not defined in 2D", kernel_.name()));
-  symbol_op_ = sph_gradient(kernel_, config_.q, Lattice(LatticeKind::square));
+  // With `correction` first-moment the weights are M^-T w (duct_operator.hpp: M_i is the bulk M
+  // at every active particle), so the stability limit and the prediction follow the correction.
+  symbol_op_ = with_correction(sph_gradient(kernel_, config_.q, Lattice(LatticeKind::square)), config_.correction);
   stability_ = stability_report(config_, symbol_op_);
   enforce_stability(config_, stability_);
   scene_ = std::make_unique<DuctScene>(config_, kernel_.support_factor() * config_.q);
