@@ -184,21 +184,28 @@ std::vector<DispersionSample> measure_phase_speed(std::span<const double> p1, st
   const auto s2 = fft.forward(p2);
   double smax = 0.0;
   for (const auto& z : s1) smax = std::max(smax, std::abs(z));
+  std::size_t last = 0;  // the last bin of weight >= min_weight
+  for (std::size_t k = 1; k < s1.size(); ++k)
+    if (std::abs(s1[k]) / smax >= min_weight) last = k;
   std::vector<DispersionSample> out;
-  double unwrapped = 0.0, prev = 0.0;
-  for (std::size_t k = 1; k < s1.size(); ++k) {
-    const double w = std::abs(s1[k]) / smax;
-    if (w < min_weight) break;  // the Gaussian's spectrum decreases monotonically
-    const double ph = std::arg(s1[k] * std::conj(s2[k]));
-    double d = ph - prev;
-    d -= 2.0 * pi * std::round(d / (2.0 * pi));
-    unwrapped += d;
-    prev = ph;
+  double reference = 0.0;  // the unwrapped residual at the last reliable frequency (r(0) = 0)
+  bool slipped = false;
+  for (std::size_t k = 1; k <= last; ++k) {
     const double omega = 2.0 * pi * static_cast<double>(k) / (static_cast<double>(n) * dt);
+    const double w = std::abs(s1[k]) / smax;
+    const double raw = std::arg(s1[k] * std::conj(s2[k]) * std::polar(1.0, -omega * distance / c0));
+    const double r = raw + 2.0 * pi * std::round((reference - raw) / (2.0 * pi));
+    const bool reliable = w >= min_weight;
+    if (reliable) {
+      if (std::abs(r - reference) > 0.5 * pi) slipped = true;
+      reference = r;
+    }
     DispersionSample ds;
     ds.omega = omega;
     ds.weight = w;
-    ds.c_measured = unwrapped > 0.0 ? omega * distance / unwrapped / c0 : 0.0;
+    ds.phase = omega * distance / c0 + r;
+    ds.ambiguous = !reliable || slipped;
+    ds.c_measured = ds.phase > 0.0 ? omega * distance / ds.phase / c0 : 0.0;
     const DiscreteMode m = dispersion.at(omega);
     ds.kdx_theory = m.propagating ? m.k * dispersion.dx() : 0.0;
     ds.c_theory = m.propagating ? m.phase_speed / c0 : 0.0;

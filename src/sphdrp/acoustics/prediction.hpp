@@ -57,14 +57,28 @@ class DiscreteDispersion {
 struct DispersionSample {
   double omega = 0.0;       ///< rad/s
   double kdx_theory = 0.0;  ///< k_num dx from the analysis
-  double c_measured = 0.0;  ///< phase speed from the cross-spectrum, ratio to c0
+  double c_measured = 0.0;  ///< phase speed omega distance / phase, ratio to c0
   double c_theory = 0.0;    ///< omega / (k_num c0)
   double weight = 0.0;      ///< |P1(omega)| / max |P1|
+  double phase = 0.0;       ///< the unwrapped arg(P1 conj(P2)) = k_num distance (rad)
+  /// The phase may be off by a multiple of 2 pi: weight < min_weight here, or a step of the
+  /// unwrapping (between frequencies of weight >= min_weight) above pi/2 here or below.
+  bool ambiguous = false;
 };
 
 /// Phase speed against frequency from the cross-spectrum of two probe signals a distance
-/// apart on the axis: arg(P1 conj(P2)) = (k_num) distance, unwrapped from omega = 0; only
-/// frequencies where |P1| >= min_weight max|P1| are returned.
+/// apart on the axis (FFTW, zero-padded to 4 times the record): phase(omega) =
+/// arg(P1 conj(P2)) = k_num(omega) distance (P2 = P1 e^{-i k d}), unwrapped along frequency.
+/// The exact delay's part omega distance / c0 is removed first and the residual
+///   r(omega) = arg(P1 conj(P2) e^{-i omega distance / c0})
+/// is unwrapped np.unwrap-style from r(0) = 0: each frequency takes the branch of r nearest to
+/// the last frequency of weight >= min_weight (frequencies of smaller weight do not move that
+/// reference, so a spectral hole does not slip the phase); phase = omega distance / c0 + r.
+/// Rows: every frequency from the first bin up to the last one of weight >= min_weight
+/// (a tone burst's spectrum rises from 0 at omega = 0: its low rows are marked ambiguous).
+/// A step above pi/2 between reliable frequencies may be a 2 pi slip (bins 2 pi/(n dt) apart
+/// turn a delay tau by tau 2 pi/(n dt) <= pi/2 for tau up to the record's length): from there
+/// on every row is marked ambiguous.
 [[nodiscard]] std::vector<DispersionSample> measure_phase_speed(std::span<const double> p1, std::span<const double> p2,
                                                                 double dt, double distance, double c0,
                                                                 const DiscreteDispersion& dispersion,
