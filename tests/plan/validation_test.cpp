@@ -244,13 +244,32 @@ TEST(ValidateOnDuct, DesignedKernelRk4WithASlowOutOfBandTrainMeasuresTheExactMod
   EXPECT_NEAR(v.predicted_error, v.mode_error, 1e-4);
 }
 
-TEST(ValidateOnDuct, RefusesCorrectedKernels) {
+// A first-moment corrected setting runs the duct with `correction` first-moment: the measured
+// phase is the corrected operator's exact mode (as tight as the uncorrected run above), and it
+// differs from the uncorrected run's (the cubic spline at q = 1.02 is 1.1 % fast for long
+// waves; corrected, its small-k slope is 1 and the error at f_max changes sign and size).
+TEST(ValidateOnDuct, CorrectedCubicMeasuresTheCorrectedModePhase) {
   Problem pr;
   pr.fmax = 500.0;
+  pr.c0 = 340.0;
   pr.distance = 3.0;
-  const KernelChoice cubic{"cubic", builtin_kernel("cubic"), Correction::first_moment, true, {1.02}};
-  const Setting s = evaluate_setting(pr, cubic, 1.02, Integrator::leapfrog, 0.5, 0.02, CostModel{});
-  EXPECT_EQ(message_of([&] { (void)validate_on_duct(pr, s, CostModel{}); }).rfind("--validate:", 0), 0u);
+  pr.max_phase_error = 0.1;
+  pr.width = 0.08;
+  const KernelChoice corrected{"cubic", builtin_kernel("cubic"), Correction::first_moment, true, {1.02}};
+  const KernelChoice plain{"cubic", builtin_kernel("cubic"), Correction::none, true, {1.02}};
+  const Setting s = evaluate_setting(pr, corrected, 1.02, Integrator::leapfrog, 0.5, 0.02, CostModel{});
+  const Setting u = evaluate_setting(pr, plain, 1.02, Integrator::leapfrog, 0.5, 0.02, CostModel{});
+  const ValidationRun v = validate_on_duct(pr, s, CostModel{}, 0.5);
+  const ValidationRun w = validate_on_duct(pr, u, CostModel{}, 0.5);
+  ASSERT_EQ(v.samples.size(), 48u);
+  for (const PhaseSample& p : v.samples) {
+    EXPECT_NEAR(p.measured, p.mode, 1e-6) << "f = " << p.frequency << " Hz";
+    EXPECT_NEAR(p.predicted, p.mode, 1e-12) << "f = " << p.frequency << " Hz";  // leapfrog
+  }
+  EXPECT_NEAR(v.measured_error, v.mode_error, 1e-6);
+  EXPECT_GT(std::abs(v.samples.back().measured - w.samples.back().measured), 0.05);
+  // The planner's prediction for the corrected setting is what the corrected duct measures.
+  EXPECT_NEAR(v.predicted_error, s.predicted_error, 1e-3 * s.predicted_error);
 }
 
 }  // namespace

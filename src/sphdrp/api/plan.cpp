@@ -25,7 +25,7 @@ void check_required(const char* name, bool given) {
   if (!given) throw invalid_input("", fmt::format("`{}` is required", name));  // CLI11's wording
 }
 
-// validate N: N settings of the front (uncorrected kernels: the duct solver has no
+// validate N: N settings of the front (corrected ones run the duct with its first-moment
 // correction; predicted error between E/4 and 2.5 rad, where the measured phase needs no
 // unwrapping; predicted wall <= validate_max_wall), spread evenly, plus the recommendation
 // and the best built-in setting when they qualify; each run on the duct (validation.hpp). The
@@ -33,8 +33,7 @@ void check_required(const char* name, bool given) {
 void validate_on_duct(const PlanRequest& req, const plan::PlanResult& r, const plan::CostModel& cost, Document& doc) {
   const double e = r.problem.max_phase_error;
   auto qualifies = [&](const plan::Setting& s) {
-    return s.correction == Correction::none && s.predicted_wall_s <= req.validate_max_wall &&
-           s.predicted_error >= e / 4 && s.predicted_error <= 2.5;
+    return s.predicted_wall_s <= req.validate_max_wall && s.predicted_error >= e / 4 && s.predicted_error <= 2.5;
   };
   // The recommendation and the best built-in setting sit on the front too: they are run once,
   // under their own role, and the front's other points fill the N.
@@ -51,17 +50,15 @@ void validate_on_duct(const PlanRequest& req, const plan::PlanResult& r, const p
     chosen.emplace_back("front", *pool[at]);
   }
   auto add = [&](const char* role, const std::optional<plan::Setting>& s) {
-    if (s && s->correction == Correction::none && s->predicted_wall_s <= req.validate_max_wall)
-      chosen.emplace_back(role, *s);
+    if (s && s->predicted_wall_s <= req.validate_max_wall) chosen.emplace_back(role, *s);
   };
   add("recommendation", r.recommendation);
   add("best_builtin", r.best_builtin);
   if (chosen.empty())
-    throw invalid_input(
-        "validate",
-        fmt::format("no front setting qualifies (uncorrected kernel, predicted error in [E/4, 2.5] rad, predicted "
-                    "wall <= --validate-max-wall {} s)",
-                    req.validate_max_wall));
+    throw invalid_input("validate",
+                        fmt::format("no front setting qualifies (predicted error in [E/4, 2.5] rad, predicted wall <= "
+                                    "--validate-max-wall {} s)",
+                                    req.validate_max_wall));
   Json front = Json::array();
   for (const auto& row : doc.table.rows) {
     Json obj = Json::object();

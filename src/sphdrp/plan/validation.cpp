@@ -105,15 +105,12 @@ double validation_bandwidth(double fmax, double dt) {
 
 ValidationRun validate_on_duct(const Problem& pr, const Setting& s, const CostModel& cost, double lead, double margin) {
   pr.validate();
-  if (s.correction != Correction::none)
-    throw invalid_input(
-        "validate",
-        fmt::format("'{}' uses the first-moment correction, which the duct solver does not offer", s.kernel));
   if (pr.lattice != LatticeKind::square)
     throw invalid_input("validate", "the duct solver runs on the 2D square lattice only");
   const Kernel kernel = resolve_kernel(s.kernel_source);
   const Lattice lattice(LatticeKind::square);
-  const GradientOperator op = sph_gradient(kernel, s.q, lattice);
+  // The setting's operator as the duct runs it (first-moment corrected: DuctConfig::correction).
+  const GradientOperator op = with_correction(sph_gradient(kernel, s.q, lattice), s.correction);
   const ModifiedWavenumber mw(op, {1, 0, 0}, SymbolForm::acoustic);
   const double cfl = pr.c0 * s.dt / s.dx;
   const std::vector<double> omega = band(pr.fmax);
@@ -138,6 +135,7 @@ ValidationRun validate_on_duct(const Problem& pr, const Setting& s, const CostMo
   c.dx = s.dx;
   c.dt = s.dt;
   c.integrator = s.integrator;
+  c.correction = s.correction;
   c.c0 = pr.c0;
   c.height = pr.width;
   c.bandwidth = validation_bandwidth(pr.fmax, s.dt);

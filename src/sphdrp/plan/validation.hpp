@@ -55,8 +55,8 @@
 //
 // Wall time: the duct's measured stepping time against CostModel::wall_time for the run's
 // particle count (inflow zone, margin and PML included) and step count.
-// The duct solver has no first-moment correction, so corrected settings cannot be validated
-// there (validate_on_duct throws sphdrp::invalid_input on "validate" for them).
+// A first-moment corrected setting runs the duct with `correction` first-moment
+// (acoustics/duct_operator.hpp), and its predictions use the corrected operator.
 
 #include <complex>
 #include <span>
