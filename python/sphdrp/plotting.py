@@ -436,7 +436,8 @@ def fig_design(kernels: Sequence[Mapping[str, Any]] | Mapping[str, Sequence[Mapp
 def fig_duct_dispersion(measured: Any, *, title: str = "", min_weight: float = 1e-3):
     """Beyond the paper: the phase speed measured in the duct (cross-spectrum of two probes on
     the axis; `sphdrp duct`'s dispersion_measured.csv, columns omega, f_hz, kdx, c_measured,
-    c_theory, weight, speeds as ratios to c0) against the dispersion analysis' c = omega/kbar.
+    c_theory, weight, phase, ambiguous, speeds as ratios to c0) against the dispersion
+    analysis' c = omega/kbar. Rows marked ambiguous (phase possibly off by 2 pi) are left out.
     Frequencies whose spectral weight is below ``min_weight`` times the largest are left out
     (no signal there)."""
     f = _col(measured, "f_hz")
@@ -444,6 +445,8 @@ def fig_duct_dispersion(measured: Any, *, title: str = "", min_weight: float = 1
     ct = _col(measured, "c_theory")
     w = _col(measured, "weight") if "weight" in measured else np.ones_like(f)
     keep = w >= min_weight * float(np.nanmax(w)) if len(w) else w > 0
+    if "ambiguous" in measured:  # the phase may be off by 2 pi there (dispersion_measured.csv)
+        keep = keep & (_col(measured, "ambiguous") == 0)
     fig, axs = style.new_figure(2, 1, figsize=(6.4, 6.0), sharex=True,
                                 gridspec_kw={"height_ratios": [2.2, 1]})
     ax, axr = axs[0, 0], axs[1, 0]

@@ -14,6 +14,7 @@ sphdrp_test_sources(acoustics
   closed_box_test.cpp
   pml_extremes_test.cpp
   designed_kernel_test.cpp
+  source_test.cpp
 )
 # `sphdrp duct` as a subprocess: outputs, and the one-line errors that leave no output; streamed
 # outputs, --overwrite and SIGINT/SIGTERM (duct_stream_test.cpp, also api::run_duct in-process).

@@ -61,7 +61,32 @@ TEST(DuctCli, WritesSummaryAndProbes) {
   EXPECT_TRUE(StartsWith(csv, "t,p,p_exact,p_predicted,u,v\n"));
   const long rows = std::count(csv.begin(), csv.end(), '\n') - 1;
   EXPECT_EQ(rows, s["steps"].get<long>());
-  EXPECT_TRUE(StartsWith(slurp(out / "dispersion_measured.csv"), "omega,f_hz,kdx,c_measured,c_theory,weight\n"));
+  EXPECT_TRUE(StartsWith(slurp(out / "dispersion_measured.csv"),
+                         "omega,f_hz,kdx,c_measured,c_theory,weight,phase,ambiguous\n"));
+  EXPECT_EQ(s["source"]["kind"], "gaussian");
+}
+
+// The tone burst and the correction from the command line: summary.json records both, and a
+// TOML file's `frequency` without `source` is refused like the flag.
+TEST(DuctCli, ToneBurstWithCorrection) {
+  TempDir tmp;
+  const fs::path out = tmp.path / "run";
+  const CliRun r = duct(fmt::format("{} --source tone-burst --frequency 400 --cycles 3 --correction first-moment "
+                                    "--probe 0.6,0.03 --out {}",
+                                    small, out.string()),
+                        tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(s["source"]["kind"], "tone-burst");
+  EXPECT_DOUBLE_EQ(s["source"]["frequency_hz"].get<double>(), 400.0);
+  EXPECT_EQ(s["source"]["cycles"].get<int>(), 3);
+  EXPECT_EQ(s["inputs"]["correction"], "first-moment");
+  EXPECT_LT(s["probes"][0]["rel_l2_error"].get<double>(), 0.05);
+  const fs::path cfg = tmp.path / "burst.toml";
+  std::ofstream(cfg) << "frequency = 400.0\n";
+  const CliRun bad = duct(fmt::format("{} --config {} --out {}", small, cfg.string(), (tmp.path / "x").string()), tmp);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_TRUE(StartsWith(bad.err, "sphdrp duct: --frequency: needs --source tone-burst")) << bad.err;
 }
 
 TEST(DuctCli, ConfigFileWithFlagsOverriding) {
@@ -128,6 +153,21 @@ TEST(DuctCli, BadInputIsOneLineExitTwoAndNoOutput) {
       {"--precision quad", "sphdrp duct: --precision: unknown 'quad'; valid: double, single"},
       {"--precision single --operator naive", "sphdrp duct: --precision: single needs --operator assembled"},
       {"--integrator rk4 --pml-alpha 50", "sphdrp duct: --pml-alpha: 50 gives sigma dt up to"},
+      // The tone burst's options (duct_config.hpp).
+      {"--frequency 500", "sphdrp duct: --frequency: needs --source tone-burst"},
+      {"--cycles 3", "sphdrp duct: --cycles: needs --source tone-burst"},
+      {"--source tone-burst --frequency 20000",
+       "sphdrp duct: --frequency: 20000 must be finite, > 0 and below the step's Nyquist frequency"},
+      {"--source tone-burst --frequency -1", "sphdrp duct: --frequency: -1 must be finite, > 0"},
+      {"--source tone-burst --frequency inf", "sphdrp duct: --frequency: inf must be finite, > 0"},
+      {"--source tone-burst --cycles 0", "sphdrp duct: --cycles: 0 is outside 1..1000"},
+      {"--source tone-burst --cycles 1001", "sphdrp duct: --cycles: 1001 is outside 1..1000"},
+      {"--source tone-burst --bandwidth 500", "sphdrp duct: --bandwidth: applies to --source gaussian only"},
+      {"--source tone-burst --closed", "sphdrp duct: --source: tone-burst needs the duct's inflow zone"},
+      {"--source chirp", "sphdrp duct: --source"},
+      {"--correction first-moment --operator naive",
+       "sphdrp duct: --correction: first-moment needs --operator assembled"},
+      {"--correction second", "sphdrp duct: --correction"},
   };
   for (const auto& c : cases) {
     const CliRun r = duct(fmt::format("{} {} --out {}", small, c.args, out.string()), tmp);

@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <regex>
 #include <set>
@@ -83,6 +84,27 @@ TEST(FieldTables, HelpListsExactlyTheTablesFields) {
     for (const auto& f : t.fields) expected.insert(option_of(f));
     EXPECT_EQ(options_in(help), expected) << t.command << "\n" << help;
   }
+}
+
+// Every TOML key of a duct config file is an option of `sphdrp duct --help` with its range, and
+// the source's options are among them.
+TEST(FieldTables, DuctHelpListsEveryTomlKey) {
+  const std::string help = help_of("duct");
+  const std::set<std::string> options = options_in(help);
+  const std::vector<std::string> keys = sphdrp::acoustics::config_keys();
+  for (const std::string& key : keys) {
+    EXPECT_TRUE(options.count("--" + key)) << key;
+    const auto at = help.find("  --" + key + " ");
+    ASSERT_NE(at, std::string::npos) << key;
+    std::string name = key;
+    std::replace(name.begin(), name.end(), '-', '_');
+    const auto* field = sphdrp::acoustics::duct_fields().find(name);
+    ASSERT_NE(field, nullptr) << key;
+    if (field->info.type != sphdrp::FieldType::flag)
+      EXPECT_NE(help.substr(at, 400).find("valid: "), std::string::npos) << key;
+  }
+  for (const char* key : {"amplitude", "bandwidth", "t0", "source", "frequency", "cycles", "correction"})
+    EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
 }
 
 TEST(FieldTables, EachHelpLineStatesTheRangeAndTheDefault) {

@@ -202,3 +202,36 @@ def test_ctrl_c_stops_duct_at_the_next_step_and_raises_keyboard_interrupt(duct, 
     assert t.columns == ["t", "p", "p_exact", "p_predicted", "u", "v"]
     assert len(t["t"]) == s["steps_completed"] > 0
     assert not [n.name for n in out.iterdir() if n.name.startswith(".") or ".tmp" in n.name]
+
+
+def test_duct_tone_burst_and_correction(duct):
+    # sphdrp.duct(source='tone-burst', ...): the exact burst in p_exact, recorded in the summary.
+    r = duct(length=1.2, height=0.18, source="tone-burst", frequency=400.0, cycles=3,
+             correction="first-moment", probe=[(0.6, 0.09)])
+    s = r["summary"]
+    assert s["source"] == {"kind": "tone-burst", "A": 0.5, "t0": 0.0, "frequency_hz": 400.0, "cycles": 3}
+    assert s["inputs"]["correction"] == "first-moment"
+    p = r["probes"][0]
+    x = s["probes"][0]["position"][0]
+    tau = p["t"] - x / 340.0
+    inside = (tau >= 0) & (tau <= 3 / 400.0)
+    exact = np.where(inside, 0.5 * np.sin(2 * np.pi * 400 * tau) * 0.5 * (1 - np.cos(2 * np.pi * 400 * tau / 3)), 0)
+    np.testing.assert_allclose(p["p_exact"], exact, rtol=0, atol=1e-12)
+    assert 0 < s["probes"][0]["rel_l2_error"] < 0.05
+    assert duct(length=1.2, height=0.18)["summary"]["source"]["kind"] == "gaussian"
+
+
+@pytest.mark.parametrize("args,kw,name", [
+    (["--frequency", "400"], dict(frequency=400.0), "frequency"),
+    (["--cycles", "3"], dict(cycles=3), "cycles"),
+    (["--source", "tone-burst", "--frequency", "1e6"], dict(source="tone-burst", frequency=1e6), "frequency"),
+    (["--source", "tone-burst", "--cycles", "0"], dict(source="tone-burst", cycles=0), "cycles"),
+    (["--source", "tone-burst", "--bandwidth", "300"], dict(source="tone-burst", bandwidth=300.0), "bandwidth"),
+    (["--source", "chirp"], dict(source="chirp"), "source"),
+    (["--correction", "first-moment", "--operator", "naive"], dict(correction="first-moment", operator="naive"),
+     "correction"),
+])
+def test_duct_source_errors_name_the_keyword(duct, cli, tmp_path, args, kw, name):
+    test_duct_errors_match_cli(duct, cli, tmp_path, args, kw)
+    with pytest.raises(ValueError, match=rf"^{name}\b"):
+        duct(**kw)
