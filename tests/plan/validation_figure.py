@@ -32,7 +32,8 @@ def main():
     os.makedirs(out, exist_ok=True)
     rows = []
     for kernel in KERNELS:
-        # The duct solver has no first-moment correction: uncorrected variants only.
+        # Uncorrected variants only: the README's validation table (corrected ones validate too, with the
+        # duct's --correction first-moment).
         cmd = [binary, "plan", *PROBLEM, "--kernels", kernel, "--correction", "none", "--validate", "4",
                "--validate-max-wall", "25", "--format", "csv"]
         text = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
