@@ -1,9 +1,10 @@
 // `sphdrp duct`: the 2D linearised-Euler SPH duct of Section 5 of the paper (Figure 6,
 // Table 1), compared with the exact pulse and with what the dispersion analysis predicts.
 // Options: ac::duct_fields() (the same table gives the TOML keys and the summary's inputs);
-// the run: api::run_duct(). Writes summary.json, probe_<i>.csv, dispersion_measured.csv (two
-// probes) and optional .vtu/.pvd snapshots into --out as the run goes (api/duct.hpp; summary.json
-// last). A non-empty --out is refused (exit 2, nothing touched) unless --overwrite.
+// the run: api::run_duct(). Writes run.toml (the record of every option as resolved) first,
+// then summary.json, probe_<i>.csv, dispersion_measured.csv (two probes) and optional
+// .vtu/.pvd snapshots into --out as the run goes (api/duct.hpp; summary.json last).
+// A non-empty --out is refused (exit 2, nothing touched) unless --overwrite.
 // A blow-up (non-finite field or max |p| > --blowup-factor x A) stops the run: the record so far
 // is written with "complete": false in summary.json, one line on stderr, exit status 3.
 // SIGINT or SIGTERM stops it at the next step: the record so far is written ("complete": false,
@@ -45,7 +46,8 @@ void run(const sphdrp::cli::FieldOptions& fields) {
   }
   const sphdrp::cli::StopOnSignal signals;
   progress.stop = [] { return sphdrp::cli::StopOnSignal::answer(); };
-  const api::DuctRun r = api::run_duct(c, progress);  // checks --out first, then writes as it goes
+  // Checks --out first, then writes as it goes (run.toml first: the record of the options).
+  const api::DuctRun r = api::run_duct(c, progress, api::DuctFiles::write, sphdrp::cli::command_line());
   if (const int sig = sphdrp::cli::StopOnSignal::received(); sig != 0) {
     if (tty && !c.quiet) std::fputs("\n", stderr);  // end the progress line
     const std::string what = r.interrupted ? fmt::format(

@@ -122,6 +122,7 @@ def _duct(raw: dict, kwargs: dict) -> dict:
         "probes": [_io.read_csv_text(t, f"probe_{i}.csv").to_dict() for i, t in enumerate(raw["probe_csv"])],
         "dispersion": (_io.read_csv_text(raw["dispersion_csv"], "dispersion_measured.csv").to_dict()
                        if raw["dispersion_csv"] else None),
+        "run_toml": raw["run_toml"],
     }
     # With ``out`` the files were written into it as the run went (sphdrp._core.run).
     return result
@@ -197,7 +198,9 @@ duct = _define(
     "as the run goes (a non-empty ``out`` is refused unless ``overwrite``); Ctrl-C stops the run at "
     "the next step, writes the record so far (``complete``: false) and raises KeyboardInterrupt.",
     "dict\n    ``summary`` (summary.json as a dict), ``probes`` (NumPy columns t, p, p_exact, "
-    "p_predicted, u, v per probe), ``dispersion`` (dispersion_measured.csv's columns, or None).", _duct,
+    "p_predicted, u, v per probe), ``dispersion`` (dispersion_measured.csv's columns, or None), "
+    "``run_toml`` (run.toml's text: every option as resolved; with ``out`` it is written there first, "
+    "and ``sphdrp duct --config out/run.toml`` runs the same duct).", _duct,
     python_defaults={"quiet": True})
 
 

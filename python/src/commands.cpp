@@ -4,6 +4,7 @@
 // which makes the Python functions' signatures and docstrings from it.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/stl.h>
 
 #include <algorithm>
@@ -13,6 +14,8 @@
 #include <map>
 #include <optional>
 #include <string_view>
+#include <type_traits>
+#include <variant>
 
 #include "convert.hpp"
 #include "modules.hpp"
@@ -61,6 +64,46 @@ Command document_command(const FieldTable<Req>& table, const std::string& python
                    warn(doc.warnings);
                    return to_python(doc);
                  }};
+}
+
+/// The call as Python would write it, "python: sphdrp.duct(length=1.2, probe=['0.6,0.09'])":
+/// the values given, as the library received them (summary.json and run.toml "command_line").
+std::string python_call(const std::string& python_name, const Given& given) {
+  auto quote = [](const std::string& t) {
+    std::string q = "'";
+    for (const char ch : t) {
+      if (ch == '\\' || ch == '\'')
+        q += std::string("\\") + ch;
+      else if (ch == '\n')
+        q += "\\n";
+      else
+        q += ch;
+    }
+    return q + "'";
+  };
+  std::string args;
+  for (const auto& [name, value] : given) {
+    const std::string text = std::visit(
+        [&](const auto& v) -> std::string {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, bool>) {
+            return v ? "True" : "False";
+          } else if constexpr (std::is_same_v<T, std::string>) {
+            return quote(v);
+          } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+            std::string l;
+            for (const auto& e : v) l += (l.empty() ? "" : ", ") + quote(e);
+            return "[" + l + "]";
+          } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+            return fmt::format("[{}]", fmt::join(v, ", "));
+          } else {
+            return fmt::format("{}", v);
+          }
+        },
+        value);
+    args += (args.empty() ? "" : ", ") + name + "=" + text;
+  }
+  return fmt::format("python: sphdrp.{}({})", python_name, args);
 }
 
 bool is_given(const Given& given, std::string_view name) {
@@ -197,12 +240,13 @@ const std::map<std::string, Command>& commands() {
                                 std::optional<api::DuctRun> r;
                                 {
                                   py::gil_scoped_release release;
-                                  r.emplace(api::run_duct(c, progress, files));
+                                  r.emplace(api::run_duct(c, progress, files, python_call("duct", given)));
                                 }
                                 // Ctrl-C: the partial files are written; now raise KeyboardInterrupt.
                                 pending.raise_if_any();
                                 py::dict d;
                                 d["summary_json"] = r->summary_json;
+                                d["run_toml"] = r->run_toml;
                                 py::list probes;
                                 for (const auto& p : r->probe_csv) probes.append(py::str(p));
                                 d["probe_csv"] = probes;

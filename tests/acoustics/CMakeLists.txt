@@ -16,10 +16,12 @@ sphdrp_test_sources(acoustics
   designed_kernel_test.cpp
 )
 # `sphdrp duct` as a subprocess: outputs, and the one-line errors that leave no output; streamed
-# outputs, --overwrite and SIGINT/SIGTERM (duct_stream_test.cpp, also api::run_duct in-process).
+# outputs, --overwrite and SIGINT/SIGTERM (duct_stream_test.cpp, also api::run_duct in-process);
+# the run's record, run.toml, and its rerun (duct_record_test.cpp).
 if(TARGET sphdrp_cli_tests)
   sphdrp_test_sources(cli
     duct_cli_test.cpp
     duct_stream_test.cpp
+    duct_record_test.cpp
   )
 endif()

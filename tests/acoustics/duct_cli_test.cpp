@@ -119,7 +119,7 @@ TEST(DuctCli, BadInputIsOneLineExitTwoAndNoOutput) {
   const std::vector<Case> cases = {
       {fmt::format("--config {}", bad_toml.string()), "sphdrp duct: --config:"},
       {fmt::format("--config {}", unknown_toml.string()),
-       fmt::format("sphdrp duct: --config: {}:2:9: key 'width': unknown key; valid: kernel, q,",
+       fmt::format("sphdrp duct: --config: {}:2:9: key 'width': unknown key; valid: kernel, kernel-sha256, q,",
                    unknown_toml.string())},
       {"--probe 9,0.01", "sphdrp duct: --probe:"},
       {"--dx 0", "sphdrp duct: --dx"},

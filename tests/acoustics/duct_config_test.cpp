@@ -4,8 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
+#include "common/temp_files.hpp"
 #include "common/test_support.hpp"
 #include "sphdrp/acoustics/duct_scene.hpp"
 
@@ -153,3 +157,58 @@ TEST(DuctConfig, SourceSpectrumAtTheStepsNyquistFrequency) {
 
 }  // namespace
 }  // namespace sphdrp::acoustics
+
+// ---- run.toml -----------------------------------------------------------------------------------
+
+TEST(DuctRecordToml, ReadsBackToTheSameOptionsToTheLastBit) {
+  DuctConfig c;
+  c.q = 0.1 + 0.2;  // 0.30000000000000004: the shortest text that reads back to it
+  c.dt = 1e-4 / 3.0;
+  c.dx = 0.03;
+  c.length = 1.0 / 7.0 * 10.0;
+  c.c0 = 340.0;  // an integral double: still a TOML float
+  c.pml_layers = 7;
+  c.threads = 3;
+  c.probes = {{0.1 + 0.2, 1.0 / 3.0 * 0.1}, {1.2345678901234567, 0.02}};
+  c.integrator = sphdrp::Integrator::rk4;
+  c.precision = Precision::single_precision;
+  c.allow_unstable = true;
+  c.kernel = "dir with \"quotes\"\\ and\ttab/k.json";
+  c.kernel_sha256 = std::string(64, 'a');
+  const std::string toml = run_toml(c, "0.0.0", "sphdrp duct --q 0.30000000000000004\nsecond line");
+  EXPECT_TRUE(Contains(toml, "\nc0 = 340.0\n")) << toml;
+  EXPECT_TRUE(Contains(toml, "\nq = 0.30000000000000004\n")) << toml;
+  EXPECT_TRUE(Contains(toml, "# command line: sphdrp duct --q 0.30000000000000004 second line\n")) << toml;
+  DuctConfig back;
+  const std::vector<std::string> set = apply_toml_text(back, toml, "run.toml");
+  EXPECT_EQ(recorded_options(back), recorded_options(c)) << toml;
+  EXPECT_EQ(back.kernel, c.kernel);
+  EXPECT_EQ(back.q, c.q);  // exactly
+  EXPECT_EQ(back.dt, c.dt);
+  EXPECT_EQ(back.probes[1].x, c.probes[1].x);
+  EXPECT_EQ(back.t_end, c.effective_t_end());  // as used
+  EXPECT_EQ(*back.t0, c.source_delay());
+  EXPECT_EQ(back.out, DuctConfig{}.out);  // `out` is a comment
+  // Every option that describes the run was set from the file.
+  for (const auto& f : duct_fields().fields) {
+    if (describes_the_run(f.info)) {
+      EXPECT_NE(std::find(set.begin(), set.end(), f.info.name), set.end()) << f.info.name;
+    }
+  }
+}
+
+TEST(DuctRecordToml, AKernelPathIsRelativeToTheConfigFile) {
+  sphdrp::test::TempDir tmp;
+  const std::filesystem::path sub = tmp.path / "sub";
+  std::filesystem::create_directory(sub);
+  std::ofstream(sub / "a.toml") << "kernel = \"k.json\"\n";
+  DuctConfig c;
+  apply_toml_file(c, sub / "a.toml");
+  EXPECT_EQ(c.kernel, (sub / "k.json").string());
+  std::ofstream(sub / "b.toml") << "kernel = \"quintic\"\n";  // a built-in name stays a name
+  apply_toml_file(c, sub / "b.toml");
+  EXPECT_EQ(c.kernel, "quintic");
+  std::ofstream(sub / "c.toml") << "kernel = \"/abs/k.json\"\n";
+  apply_toml_file(c, sub / "c.toml");
+  EXPECT_EQ(c.kernel, "/abs/k.json");
+}

@@ -186,7 +186,8 @@ TEST_P(DuctSignal, StopsAtTheNextStepWithTheRecordSoFar) {
       EXPECT_TRUE(Contains(slurp(e.path()), "</VTKFile>")) << e.path();  // whole
     }
   EXPECT_GE(vtu, 1 + rows / 100);
-  EXPECT_EQ(static_cast<long>(s["files"].size()), vtu + 2);  // + probe_0.csv, duct.pvd
+  EXPECT_EQ(static_cast<long>(s["files"].size()), vtu + 3);  // + run.toml, probe_0.csv, duct.pvd
+  EXPECT_TRUE(fs::exists(out / "run.toml"));                 // the record, written before the first step
   EXPECT_TRUE(temporaries(out).empty()) << temporaries(out).front();
   const std::string e = slurp(err);
   EXPECT_EQ(count_lines(e), 1) << e;
@@ -240,10 +241,10 @@ TEST(DuctOut, OverwriteReplacesTheOldContentsWholeOnlyOnceTheRunStarts) {
   ASSERT_EQ(r.status, 0) << r.err;
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(out)) names.insert(e.path().filename().string());
-  EXPECT_EQ(names, (std::set<std::string>{"probe_0.csv", "summary.json"}));
+  EXPECT_EQ(names, (std::set<std::string>{"probe_0.csv", "run.toml", "summary.json"}));
   const json s = json::parse(slurp(out / "summary.json"));
   EXPECT_FALSE(s["inputs"].contains("overwrite"));  // where, not what
-  EXPECT_EQ(s["files"], json::array({"probe_0.csv"}));
+  EXPECT_EQ(s["files"], json::array({"run.toml", "probe_0.csv"}));
 }
 
 TEST(DuctOut, SymbolicLinksAndTheCurrentDirectory) {
@@ -443,8 +444,10 @@ TEST(DuctStream, WrittenFilesEqualTheInMemoryRun) {
   EXPECT_TRUE(mem.files.empty());
   EXPECT_FALSE(fs::exists(out));
   const sphdrp::api::DuctRun disk = sphdrp::api::run_duct(c);
-  EXPECT_EQ(disk.files,
-            (std::vector<std::string>{"probe_0.csv", "probe_1.csv", "dispersion_measured.csv", "summary.json"}));
+  EXPECT_EQ(disk.files, (std::vector<std::string>{"run.toml", "probe_0.csv", "probe_1.csv", "dispersion_measured.csv",
+                                                  "summary.json"}));
+  EXPECT_EQ(slurp(out / "run.toml"), disk.run_toml);
+  EXPECT_EQ(mem.run_toml, disk.run_toml);  // a built-in kernel: the same record
   ASSERT_EQ(mem.probe_csv.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(slurp(out / fmt::format("probe_{}.csv", i)), mem.probe_csv[i]) << i;

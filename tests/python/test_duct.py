@@ -24,8 +24,12 @@ def duct(sp):
     return sp.duct
 
 
-def _no_timing(d: dict) -> dict:
-    return {k: v for k, v in d.items() if k not in TIMING}
+def _comparable(d: dict) -> dict:
+    """A summary without what differs between two runs of the same duct: the timings, how the run
+    was started (``command_line``) and the record files, written only into an ``out``."""
+    r = {k: v for k, v in d.items() if k not in TIMING and k != "command_line"}
+    r["files"] = [f for f in d["files"] if f not in ("run.toml", "kernel.json")]
+    return r
 
 
 def test_duct_equals_cli(duct, cli, tmp_path):
@@ -34,7 +38,7 @@ def test_duct_equals_cli(duct, cli, tmp_path):
             "--out", str(out), "--quiet")
     r = duct(length=1.2, height=0.18, q=2.02, probe=[(0.6, 0.09), "0.9,0.09"])
     s = json.loads((out / "summary.json").read_text())
-    assert _no_timing(s) == _no_timing(r["summary"])
+    assert _comparable(s) == _comparable(r["summary"])
     assert len(r["probes"]) == 2
     for i in range(2):
         t = io.read_csv(out / f"probe_{i}.csv")
@@ -113,7 +117,7 @@ def test_duct_single_precision(duct, cli, tmp_path):
     out = tmp_path / "cli"
     run_cli(cli, "duct", *SMALL, "--q", "2.02", "--probe", "0.6,0.09", "--probe", "0.9,0.09",
             "--precision", "single", "--out", str(out), "--quiet")
-    assert _no_timing(json.loads((out / "summary.json").read_text())) == _no_timing(s["summary"])
+    assert _comparable(json.loads((out / "summary.json").read_text())) == _comparable(s["summary"])
     for i in range(2):
         t = io.read_csv(out / f"probe_{i}.csv")
         np.testing.assert_array_equal(t["p"], s["probes"][i]["p"])
@@ -140,11 +144,11 @@ def test_duct_refuses_a_non_empty_out_unless_overwrite(duct, tmp_path):
     assert (out / "stray.csv").read_text() == "an earlier run"
     r = duct(length=1.2, height=0.18, out=str(out), overwrite=True)
     assert r["summary"]["complete"] is True
-    assert sorted(p.name for p in out.iterdir()) == ["probe_0.csv", "summary.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["probe_0.csv", "run.toml", "summary.json"]
     assert "overwrite" not in r["summary"]["inputs"]
     # Without out nothing is written, and the texts are the same as the files'.
     r2 = duct(length=1.2, height=0.18)
-    assert _no_timing(r2["summary"]) == _no_timing(json.loads((out / "summary.json").read_text()))
+    assert _comparable(r2["summary"]) == _comparable(json.loads((out / "summary.json").read_text()))
 
 
 def test_paper_refuses_a_non_empty_out_before_computing(sp, tmp_path):
@@ -202,3 +206,26 @@ def test_ctrl_c_stops_duct_at_the_next_step_and_raises_keyboard_interrupt(duct, 
     assert t.columns == ["t", "p", "p_exact", "p_predicted", "u", "v"]
     assert len(t["t"]) == s["steps_completed"] > 0
     assert not [n.name for n in out.iterdir() if n.name.startswith(".") or ".tmp" in n.name]
+
+
+def test_duct_writes_its_record_and_the_cli_reruns_it(sp, duct, cli, tmp_path):
+    import tomllib
+    out = tmp_path / "py"
+    r = duct(length=1.2, height=0.18, q=1.3, integrator="rk4", probe=[(0.6, 0.09)], out=str(out))
+    assert (out / "run.toml").read_text() == r["run_toml"]  # written, and returned
+    record = tomllib.loads(r["run_toml"])
+    assert record["q"] == 1.3 and record["integrator"] == "rk4" and record["probe"] == [[0.6, 0.09]]
+    assert "out" not in record and "quiet" not in record  # where and how loudly: not recorded
+    s = r["summary"]
+    assert s["resolved"] == record
+    assert s["version"] == sp.__version__ != "unknown"
+    assert s["command_line"].startswith("python: sphdrp.duct(")
+    assert "q=1.3" in s["command_line"] and "integrator='rk4'" in s["command_line"]
+    assert s["files"][0] == "run.toml"
+    # The command line runs the same duct from the record: the same probe series to the last bit.
+    again = tmp_path / "cli"
+    run_cli(cli, "duct", "--config", str(out / "run.toml"), "--out", str(again), "--quiet")
+    assert (again / "probe_0.csv").read_text() == (out / "probe_0.csv").read_text()
+    # Without out nothing is written, and the record names the same options.
+    assert tomllib.loads(duct(length=1.2, height=0.18, q=1.3, integrator="rk4", probe=[(0.6, 0.09)])["run_toml"]) \
+        == record

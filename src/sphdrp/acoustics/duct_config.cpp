@@ -5,12 +5,14 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/sha256.hpp"
 #include "sphdrp/kernels/kernel.hpp"
 
 namespace sphdrp::acoustics {
@@ -105,6 +107,8 @@ void validate(const DuctConfig& c) {
       throw invalid_input("t0", fmt::format("{} must be finite and >= 0", *c.t0));
   }
   if (c.t_end) require_positive("t_end", *c.t_end);
+  if (c.kernel_sha256 && !is_sha256_hex(*c.kernel_sha256))
+    throw invalid_input("kernel_sha256", fmt::format("'{}' must be 64 hexadecimal digits", *c.kernel_sha256));
   if (!(c.blowup_factor > 1.0) || !std::isfinite(c.blowup_factor))
     throw invalid_input("blowup_factor", fmt::format("{} must be finite and > 1", c.blowup_factor));
   if (c.pml_layers < 0 || c.pml_layers > 10000)
@@ -166,6 +170,12 @@ const FieldTable<DuctConfig>& duct_fields() {
                  "in summary.json); refused unless designed for the square lattice",
          .range = "a built-in name or a kernel file"},
         [](auto& c) -> auto& { return c.kernel; });
+    add(
+        {.name = "kernel_sha256",
+         .help = "the SHA-256 the kernel file must have (run.toml records it): a file with other bytes is refused",
+         .range = "64 hexadecimal digits, with a kernel file",
+         .default_note = "not checked"},
+        [](auto& c) -> auto& { return c.kernel_sha256; });
     add(
         {.name = "q", .help = "h/dx", .range = "> 0", .default_note = "1.02, or a kernel file's design q"},
         [](auto& c) -> auto& { return c.q; });
@@ -414,15 +424,44 @@ std::vector<std::string> apply_toml_file(DuctConfig& c, const std::filesystem::p
   if (!in) throw invalid_input("config", fmt::format("cannot read '{}'", path.string()));
   std::stringstream ss;
   ss << in.rdbuf();
-  return apply_toml_text(c, ss.str(), path.string());
+  std::vector<std::string> set = apply_toml_text(c, ss.str(), path.string());
+  // A kernel file named by a relative path is where the TOML file says, not where it is read from.
+  const bool kernel_file = c.kernel.ends_with(".json") || c.kernel.find('/') != std::string::npos;
+  if (std::find(set.begin(), set.end(), "kernel") != set.end() && kernel_file &&
+      std::filesystem::path(c.kernel).is_relative() && !path.parent_path().empty())
+    c.kernel = (path.parent_path() / c.kernel).string();
+  return set;
+}
+
+std::string kernel_file_bytes(const DuctConfig& c) {
+  std::ifstream in(c.kernel, std::ios::binary);
+  if (!in) throw invalid_input("kernel", fmt::format("cannot read '{}'", c.kernel));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (c.kernel_sha256) {
+    std::string want = *c.kernel_sha256;
+    std::transform(want.begin(), want.end(), want.begin(), [](unsigned char ch) { return std::tolower(ch); });
+    if (const std::string digest = sha256_hex(ss.str()); digest != want)
+      throw invalid_input("kernel", fmt::format("'{}' has SHA-256 {}, not the {} of `kernel_sha256` (the file's bytes "
+                                                "are not the recorded file's)",
+                                                c.kernel, digest, want));
+  }
+  return ss.str();
 }
 
 void apply_kernel_design(DuctConfig& c, const std::vector<std::string>& given) {
   const Kernel k = resolve_kernel(c.kernel);
-  if (!k.design_q() || !k.design_lattice()) return;  // a built-in kernel
+  if (!k.design_q() || !k.design_lattice()) {  // a built-in kernel
+    if (c.kernel_sha256)
+      throw invalid_input("kernel_sha256",
+                          fmt::format("applies to a kernel file; `kernel` is the built-in '{}'", c.kernel));
+    return;
+  }
   require_design_lattice(k, c.kernel, "square", "the duct");
+  const std::string digest = sha256_hex(kernel_file_bytes(c));  // refused when not kernel_sha256
+  c.kernel_sha256 = digest;
   auto was_given = [&](const char* name) { return std::find(given.begin(), given.end(), name) != given.end(); };
-  KernelFileDesign d{c.kernel, *k.design_q(), *k.design_lattice(), k.design_integrator(), k.design_cfl()};
+  KernelFileDesign d{c.kernel, *k.design_q(), *k.design_lattice(), k.design_integrator(), k.design_cfl(), digest};
   if (!was_given("q"))
     c.q = d.q;
   else if (differs_from_design(c.q, d.q))
@@ -453,11 +492,104 @@ DuctConfig resolve_config(const Given& given) {
   for (const auto& [name, value] : given)
     if (name == "config") set = apply_toml_file(c, detail::to_text(value, {.name = "config"}));
   duct_fields().apply(c, given);
+  auto is_given = [&](std::string_view name) {
+    return std::any_of(given.begin(), given.end(), [&](const auto& g) { return g.first == name; });
+  };
+  // The file's kernel_sha256 is its kernel's: a kernel given over the file's is not checked by it.
+  if (is_given("kernel") && !is_given("kernel_sha256")) c.kernel_sha256.reset();
   for (const auto& [name, value] : given) set.push_back(name);
   validate(c);  // the values given first, as named; then what the kernel file changes
   apply_kernel_design(c, set);
   validate(c);
   return c;
+}
+
+bool describes_the_run(const FieldInfo& f) { return f.toml && f.name != "out" && f.name != "quiet"; }
+
+FieldJson recorded_options(const DuctConfig& config, const std::optional<std::string>& kernel_path) {
+  DuctConfig c = config;  // the values as used
+  c.t_end = config.effective_t_end();
+  c.t0 = config.source_delay();
+  if (kernel_path) c.kernel = *kernel_path;
+  FieldJson out = FieldJson::object();
+  for (const auto& f : duct_fields().fields)
+    if (describes_the_run(f.info)) out[spell_parameter(f.info.name, Spelling::toml)] = f.get(c);
+  return out;
+}
+
+namespace {
+
+/// A TOML basic string.
+std::string record_toml_string(const std::string& s) {
+  std::string q = "\"";
+  for (const char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\')
+      q += std::string("\\") + ch;
+    else if (u < 0x20 || u == 0x7f)
+      q += fmt::format("\\u{:04X}", u);
+    else
+      q += ch;
+  }
+  return q + "\"";
+}
+
+/// A value of recorded_options as TOML: numbers by fmt "{}" (a float always with a '.' or an
+/// exponent, so that it reads back as a float), strings quoted, arrays in brackets.
+std::string record_toml_text(const FieldJson& v) {
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_unsigned()) return fmt::format("{}", v.get<unsigned long long>());
+  if (v.is_number_integer()) return fmt::format("{}", v.get<long long>());
+  if (v.is_number_float()) {
+    const double x = v.get<double>();
+    if (std::isnan(x)) return "nan";
+    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+    std::string t = fmt::format("{}", x);
+    if (t.find_first_of(".e") == std::string::npos) t += ".0";
+    return t;
+  }
+  if (v.is_string()) return record_toml_string(v.get<std::string>());
+  if (v.is_array()) {
+    std::string t = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) t += (i ? ", " : "") + record_toml_text(v[i]);
+    return t + "]";
+  }
+  throw std::logic_error("run.toml: a value that is not a boolean, number, string or array");
+}
+
+std::string record_line(std::string s) {
+  for (char& ch : s)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  return s;
+}
+
+}  // namespace
+
+std::string run_toml(const DuctConfig& c, const std::string& version, const std::string& command_line,
+                     const std::optional<std::string>& kernel_path) {
+  std::string t = fmt::format(
+      "# The record of a `sphdrp duct` run (sphdrp {}): every option as resolved. The same duct again:\n"
+      "#   sphdrp duct --config run.toml --out DIR   (options given override these)\n"
+      "# command line: {}\n",
+      record_line(version), record_line(command_line));
+  if (c.design && kernel_path)
+    t += fmt::format("# kernel: {}, a copy of the kernel file '{}' (kernel-sha256 its SHA-256)\n", *kernel_path,
+                     record_line(c.design->file));
+  const FieldJson values = recorded_options(c, kernel_path);
+  for (const auto& f : duct_fields().fields) {
+    if (!f.info.toml) continue;
+    const std::string key = spell_parameter(f.info.name, Spelling::toml);
+    if (!describes_the_run(f.info)) {  // where and how loudly: given where the run is started
+      t += fmt::format("# {} = {}\n", key, record_line(record_toml_text(f.get(c))));
+      continue;
+    }
+    const FieldJson& v = values.at(key);
+    if (v.is_null())
+      t += fmt::format("# {}: not set\n", key);
+    else
+      t += fmt::format("{} = {}\n", key, record_toml_text(v));
+  }
+  return t;
 }
 
 }  // namespace sphdrp::acoustics

@@ -64,13 +64,17 @@ struct KernelFileDesign {
   std::string lattice;                    ///< design.lattice (square: others are refused)
   std::optional<std::string> integrator;  ///< objective.integrator of a fully discrete design
   std::optional<double> cfl;              ///< objective.cfl: its C = c0 dt/dx
+  std::string sha256;                     ///< SHA-256 of the file's bytes (common/sha256.hpp)
 };
 
 struct DuctConfig {
   std::string kernel = "cubic";  ///< built-in name or kernel file (resolve_kernel)
-  double q = 1.02;               ///< h / dx
-  double dx = 0.03;              ///< particle spacing dx = dy (m)
-  double dt = 4.4e-5;            ///< time step (s)
+  /// A kernel file's SHA-256: when given, a file with other bytes is refused (run.toml records
+  /// it); resolve_config sets it to the file's digest. Unset for a built-in kernel.
+  std::optional<std::string> kernel_sha256;
+  double q = 1.02;     ///< h / dx
+  double dx = 0.03;    ///< particle spacing dx = dy (m)
+  double dt = 4.4e-5;  ///< time step (s)
   Integrator integrator = Integrator::leapfrog;
   double length = 6.0;                ///< duct length without the PML (m), inflow zone included
   double height = 0.3;                ///< duct height, wall to wall (m)
@@ -137,7 +141,8 @@ void validate(const DuctConfig& config);
 /// The keys a TOML config file may contain (duct_fields() marked toml, spelled "pml-alpha").
 [[nodiscard]] std::vector<std::string> config_keys();
 
-/// Defaults, then the config file (field "config", when given), then every other value given;
+/// Defaults, then the config file (field "config", when given), then every other value given (a
+/// `kernel` given over the file's drops the file's `kernel_sha256`, unless that is given too);
 /// then the kernel file's design (apply_kernel_design); then validate(). The one path from
 /// options to a configuration (CLI and Python).
 [[nodiscard]] DuctConfig resolve_config(const Given& given);
@@ -146,17 +151,52 @@ void validate(const DuctConfig& config);
 /// square lattice; then, of the fields not in `given` (names set by the config file or the
 /// options), q becomes the design q and, for a fully discrete design, integrator its integrator
 /// and dt = C dx / c0 with its C. A given value that differs adds one line to config.warnings.
-/// Records config.design. A built-in kernel changes nothing.
+/// Records config.design and sets config.kernel_sha256 to the file's SHA-256, refusing (on
+/// "kernel") a file whose digest is not a kernel_sha256 already set. A built-in kernel changes
+/// nothing (a kernel_sha256 with it is refused).
 void apply_kernel_design(DuctConfig& config, const std::vector<std::string>& given);
 
-/// Applies a TOML file's keys onto `config`. Every error is an invalid_input on parameter
+/// The bytes of config.kernel (a kernel file); when config.kernel_sha256 is set, bytes with another
+/// SHA-256 are refused (invalid_input on "kernel": the file is not the one recorded).
+[[nodiscard]] std::string kernel_file_bytes(const DuctConfig& config);
+
+/// Applies a TOML file's keys onto `config`. A relative kernel file path in it (`kernel` ending
+/// in ".json" or holding a '/') is relative to the TOML file's directory, so that a run's record
+/// (run.toml beside its kernel.json) reads the same from anywhere. Every error is an invalid_input on parameter
 /// "config" whose detail names the file, line, column and key ("duct.toml:3:1: key 'q': must be
 /// a number"). `probe` is [x, y], an array of [x, y] pairs, "x,y" or an array of "x,y" strings.
 /// Only regular files up to 1 MiB are read (a FIFO or device is refused, not waited on).
 /// Returns the names of the fields it set ("pml_alpha").
 std::vector<std::string> apply_toml_file(DuctConfig& config, const std::filesystem::path& path);
-/// The same for TOML text (tests).
+/// The same for TOML text (tests); paths as written.
 std::vector<std::string> apply_toml_text(DuctConfig& config, std::string_view text,
                                          std::string_view source_name = "config");
+
+// ---- the record of a run (run.toml, summary.json "resolved") ---------------------------------
+
+/// The name of a kernel file's copy in a run's directory, beside run.toml (api::run_duct).
+inline constexpr const char* kernel_copy_name = "kernel.json";
+/// The name of a run's record in its directory.
+inline constexpr const char* run_record_name = "run.toml";
+
+/// Whether a field describes what a run computes (the TOML keys but `out` and `quiet`: where
+/// and how loudly, not what): the keys of run.toml and of summary.json's "inputs".
+[[nodiscard]] bool describes_the_run(const FieldInfo& field);
+
+/// Every option that describes the run (describes_the_run), as resolved: `t_end`, `t0` and
+/// `probe` as used; keys in TOML spelling ("pml-alpha"), in table order; an unset value is null
+/// (`kernel-sha256` of a built-in kernel). With `kernel_path`, `kernel` is that path (the
+/// record's copy of a kernel file) instead of config.kernel.
+[[nodiscard]] FieldJson recorded_options(const DuctConfig& config,
+                                         const std::optional<std::string>& kernel_path = std::nullopt);
+
+/// run.toml: recorded_options(config, kernel_path) as TOML that apply_toml_text reads back to
+/// the same values (numbers in fmt "{}", the shortest text that reads back to the same double),
+/// after '#' comment lines naming the version, the command line and the kernel file's original
+/// path; `out` and `quiet` as comments. `sphdrp duct --config DIR/run.toml --out DIR2` runs
+/// the same duct (options given override the file's).
+[[nodiscard]] std::string run_toml(const DuctConfig& config, const std::string& version,
+                                   const std::string& command_line,
+                                   const std::optional<std::string>& kernel_path = std::nullopt);
 
 }  // namespace sphdrp::acoustics

@@ -112,7 +112,7 @@ std::string dispersion_csv(const DuctAnalysis& a, double dx) {
 }
 
 std::string summary_json(const DuctSolver& solver, const RunResult& run, const DuctAnalysis& a,
-                         const std::vector<std::string>& files) {
+                         const std::vector<std::string>& files, const FieldJson& record) {
   using nlohmann::json;
   const DuctConfig& c = solver.config();
   const DuctScene& s = solver.scene();
@@ -121,14 +121,13 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
   // Every option of duct_fields() as resolved (t_end and probe as used), keyed by its name.
   json in = json::object();
   const FieldJson resolved = duct_fields().values(c);
-  for (auto it = resolved.begin(); it != resolved.end(); ++it)
-    if (it.key() != "config" && it.key() != "out" && it.key() != "quiet" &&
-        it.key() != "overwrite")  // where and how loudly, not what
-      in[it.key()] = json::parse(it.value().dump());
+  for (const auto& f : duct_fields().fields)
+    if (describes_the_run(f.info)) in[f.info.name] = json::parse(resolved.at(f.info.name).dump());
   in["t_end"] = c.effective_t_end();
   j["inputs"] = in;
   if (c.design) {  // a kernel file: what it was designed for, and where this run departs from it
-    json d = {{"file", c.design->file}, {"q", c.design->q}, {"lattice", c.design->lattice}};
+    json d = {
+        {"file", c.design->file}, {"sha256", c.design->sha256}, {"q", c.design->q}, {"lattice", c.design->lattice}};
     if (c.design->integrator) d["integrator"] = *c.design->integrator;
     if (c.design->cfl) d["cfl"] = *c.design->cfl;
     j["design"] = d;
@@ -225,6 +224,7 @@ std::string summary_json(const DuctSolver& solver, const RunResult& run, const D
                        {"mean_pressure_end_pa", num(run.mean_pressure_end)}};
   }
   j["files"] = files;
+  for (auto it = record.begin(); it != record.end(); ++it) j[it.key()] = json::parse(it.value().dump());
   return j.dump(2) + "\n";
 }
 

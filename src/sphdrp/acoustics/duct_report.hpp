@@ -59,9 +59,11 @@ struct DuctAnalysis {
 /// "complete" (false after a blow-up, then "stopped_reason" says why and where, else null) and
 /// "steps_completed". An incomplete run's metrics cover the record up to the stop (null when the
 /// pulse window was not reached) and it has no dispersion measurement.
-/// `files` lists the other files written beside it.
+/// `files` lists the other files written beside it; the members of `record` are added as they
+/// are (api::run_duct: "version", "command_line", "resolved").
 [[nodiscard]] std::string summary_json(const DuctSolver& solver, const RunResult& run, const DuctAnalysis& analysis,
-                                       const std::vector<std::string>& files);
+                                       const std::vector<std::string>& files,
+                                       const FieldJson& record = FieldJson::object());
 /// The part of the scene a particle belongs to (the `region` field of the snapshots).
 enum class Region : unsigned char { duct = 0, inflow_zone = 1, pml = 2 };
 [[nodiscard]] Region vtk_region(const DuctScene& scene, std::size_t particle);

@@ -99,9 +99,21 @@ class StreamedFiles {
 
 }  // namespace
 
-DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFiles files) {
+DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFiles files,
+                 const std::string& command_line) {
   const bool write = files == DuctFiles::write;
   if (write) check_output_directory(c.out, c.overwrite);  // before anything runs: nothing touched
+  // The record: a kernel file's bytes are read now (--overwrite may empty the directory holding
+  // it) and must still be the ones resolve_config hashed.
+  std::optional<std::string> kernel_bytes, kernel_path;
+  if (write && c.design) {
+    kernel_bytes = ac::kernel_file_bytes(c);
+    kernel_path = ac::kernel_copy_name;
+  }
+  DuctRun out;
+  out.run_toml = ac::run_toml(c, version(), command_line, kernel_path);
+  const FieldJson record = {
+      {"version", version()}, {"command_line", command_line}, {"resolved", ac::recorded_options(c, kernel_path)}};
   auto say = [&](const std::string& line) {
     if (progress.say) progress.say(line);
   };
@@ -121,11 +133,17 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFile
 
   // The set-up succeeded: only now is the directory emptied (overwrite) or created.
   std::optional<StreamedFiles> stream;
+  std::vector<std::string> names;  // summary.json's "files": the record, the snapshots as taken, the rest
   if (write) {
     prepare_output_directory(c.out, c.overwrite);
+    if (kernel_bytes) {
+      write_output(*kernel_bytes, (fs::path(c.out) / ac::kernel_copy_name).string());
+      names.emplace_back(ac::kernel_copy_name);
+    }
+    write_output(out.run_toml, (fs::path(c.out) / ac::run_record_name).string());
+    names.emplace_back(ac::run_record_name);
     stream.emplace(solver, fs::path(c.out));
   }
-  DuctRun out;
   std::string stop_answer;  // the last non-empty answer of progress.stop
   std::function<std::string()> stop;
   if (progress.stop)
@@ -170,14 +188,13 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFile
     out.dispersion_csv = ac::dispersion_csv(analysis, c.dx);
     finals.emplace_back("dispersion_measured.csv", out.dispersion_csv);
   }
-  std::vector<std::string> names;  // summary.json's "files": the snapshots first, as they were taken
   if (stream) {
     for (const auto& sn : stream->snapshots()) names.push_back(sn.second);
     if (!stream->snapshots().empty()) finals.emplace_back("duct.pvd", ac::pvd_collection(stream->snapshots()));
     out.snapshots = static_cast<long>(stream->snapshots().size());
   }
   for (const auto& fl : finals) names.push_back(fl.first);
-  out.summary_json = ac::summary_json(solver, result, analysis, names);
+  out.summary_json = ac::summary_json(solver, result, analysis, names, record);
   if (stream) {
     stream->close();
     for (const auto& [name, text] : finals) write_output(text, (fs::path(c.out) / name).string());

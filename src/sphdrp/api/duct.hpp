@@ -30,6 +30,9 @@ enum class DuctFiles {
 };
 
 /// The outputs of a run. With DuctFiles::write they are in config.out when run_duct returns:
+///  - run.toml, written first (before the first step; acoustics::run_toml): every option as
+///    resolved, so that `sphdrp duct --config DIR/run.toml --out DIR2` runs the same duct; with a
+///    kernel file, kernel.json beside it, the file's copy, which run.toml names with its SHA-256;
 ///  - probe_<i>.csv: while the run goes, '# ' metadata lines, then t,p,p_exact,u,v, one row per
 ///    step appended as soon as it is final (written through every 20 ms and before every
 ///    progress report); when the run ends (complete or not) replaced atomically by the complete
@@ -41,6 +44,7 @@ enum class DuctFiles {
 struct DuctRun {
   std::vector<std::string> files;  ///< names of the files written (summary.json last); empty with DuctFiles::memory
   std::string summary_json;
+  std::string run_toml;                ///< run.toml's text (its `kernel` the copy's name when written)
   std::vector<std::string> probe_csv;  ///< the complete probe files' texts
   std::string dispersion_csv;          ///< empty when fewer than two probes
   bool complete = true;                ///< false: stopped by a blow-up or by DuctProgress::stop
@@ -56,7 +60,8 @@ struct DuctRun {
 /// directory is checked first, before the solver is set up (check_output_directory(out,
 /// overwrite): a non-empty one is refused unless config.overwrite), and prepared (old contents
 /// removed with overwrite) only once the solver is built, so bad input touches nothing.
+/// `command_line` is recorded in run.toml and summary.json ("command_line"), with version().
 [[nodiscard]] DuctRun run_duct(const acoustics::DuctConfig& config, const DuctProgress& progress = {},
-                               DuctFiles files = DuctFiles::write);
+                               DuctFiles files = DuctFiles::write, const std::string& command_line = "sphdrp duct");
 
 }  // namespace sphdrp::api
