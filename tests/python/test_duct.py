@@ -217,7 +217,9 @@ def test_duct_writes_its_record_and_the_cli_reruns_it(sp, duct, cli, tmp_path):
     assert record["q"] == 1.3 and record["integrator"] == "rk4" and record["probe"] == [[0.6, 0.09]]
     assert "out" not in record and "quiet" not in record  # where and how loudly: not recorded
     s = r["summary"]
-    assert s["resolved"] == record
+    # The same options (TOML has no null: an unset one, kernel-sha256 of a built-in kernel, is left out).
+    assert s["resolved"]["kernel-sha256"] is None
+    assert {k: v for k, v in s["resolved"].items() if v is not None} == record
     assert s["version"] == sp.__version__ != "unknown"
     assert s["command_line"].startswith("python: sphdrp.duct(")
     assert "q=1.3" in s["command_line"] and "integrator='rk4'" in s["command_line"]

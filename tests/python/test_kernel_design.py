@@ -5,6 +5,7 @@ file designed for another lattice (ValueError); plan(kernel_dir=...) skips such 
 
 from __future__ import annotations
 
+import hashlib
 import json
 import warnings
 from pathlib import Path
@@ -73,7 +74,8 @@ def test_duct_runs_as_designed(sp):
     r = _silently(sp.duct, kernel=str(SQUARE), **SMALL)
     s = r["summary"]
     assert s["inputs"]["q"] == 1.55
-    assert s["design"] == {"file": str(SQUARE), "q": 1.55, "lattice": "square"}
+    sha256 = hashlib.sha256(SQUARE.read_bytes()).hexdigest()  # the file's digest, recorded too
+    assert s["design"] == {"file": str(SQUARE), "sha256": sha256, "q": 1.55, "lattice": "square"}
     assert s["warnings"] == []
     with pytest.warns(UserWarning) as record:
         w = sp.duct(kernel=str(SQUARE), q=1.3, **SMALL)
