@@ -5,7 +5,8 @@
 #                            build/ (what has to be fast: the CLI and Python tests run it)
 #   install + consumer       cmake --install build into a temporary prefix; examples/cmake-consumer
 #                            finds it and computes k*dx (scripts/test_consumer.sh)
-#   build (ASan + UBSan)     the libraries (-O1) and every C++ test (-O0) into build-asan/
+#   build (ASan + UBSan)     the libraries (-O1; the api glue -O0) and every C++ test (-O0) into
+#                            build-asan/
 #   C++ tests                every unit and command-line test, under AddressSanitizer and
 #                            UndefinedBehaviorSanitizer; the command-line tests run build/'s sphdrp
 #   Python tests             bindings, plotting scripts, notebooks (against build/)
@@ -43,7 +44,7 @@ stage "build (ASan + UBSan)"
 # compile time. No command line here: the command-line tests run the Release one.
 # Unity batches as in scripts/build.sh.
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DCMAKE_UNITY_BUILD=ON \
-  -DSPHDRP_SANITIZE=ON -DSPHDRP_TEST_COMPILE_OPTIONS=-O0 \
+  -DSPHDRP_SANITIZE=ON -DSPHDRP_TEST_COMPILE_OPTIONS=-O0 -DSPHDRP_API_COMPILE_OPTIONS=-O0 \
   -DSPHDRP_BUILD_APPS=OFF -DSPHDRP_BUILD_BENCH=OFF -DSPHDRP_BUILD_PYTHON=OFF -DSPHDRP_INSTALL=OFF \
   -DSPHDRP_TEST_CLI="$PWD/build/apps/sphdrp/sphdrp" >/dev/null
 cmake --build build-asan -j"$jobs"

@@ -27,3 +27,7 @@ target_link_libraries(sphdrp_api
 # sphdrp::design is PUBLIC: api/design.hpp returns a design::DesignRequest (no NLopt type in it);
 # sphdrp::acoustics is PUBLIC for the duct's field table (acoustics/duct_config.hpp).
 target_link_libraries(sphdrp_api PUBLIC sphdrp::design sphdrp::acoustics)
+# scripts/test.sh compiles this glue layer (option tables, documents, JSON) at -O0 under the
+# sanitizers: it is cheap to run and the costliest library to optimise with instrumentation.
+set(SPHDRP_API_COMPILE_OPTIONS "" CACHE STRING "Extra compile options of sphdrp::api")
+target_compile_options(sphdrp_api PRIVATE ${SPHDRP_API_COMPILE_OPTIONS})
