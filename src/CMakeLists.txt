@@ -14,6 +14,7 @@
 add_library(sphdrp_core
   sphdrp/common/errors.cpp
   sphdrp/common/fields.cpp
+  sphdrp/common/progress.cpp
   sphdrp/kernels/kernel.cpp
   sphdrp/kernels/kernel_file.cpp
   sphdrp/kernels/spline_kernel.cpp

@@ -6,6 +6,7 @@ add_executable(sphdrp
   common.cpp
   fields_cli.cpp
   signals.cpp
+  progress_cli.cpp
   cmd_kernels.cpp
   cmd_curve.cpp
   cmd_kstar.cpp

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "common.hpp"
+#include "progress_cli.hpp"
 #include "signals.hpp"
 #include "sphdrp/api/design.hpp"
 #include "sphdrp/kernels/kernel_file.hpp"
@@ -23,9 +24,13 @@ void register_design(CLI::App& app) {
   sub->callback([fields, &table] {
     api::DesignOptions o;
     table.apply(o, fields->given());
-    auto progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-    const sphdrp::design::DesignRequest r = api::design_request(
+    auto progress = [](const std::string& line) {
+      sphdrp::cli::end_progress_line();
+      std::fprintf(stderr, "%s\n", line.c_str());
+    };
+    sphdrp::design::DesignRequest r = api::design_request(
         o, sphdrp::cli::command_line(), o.quiet ? std::function<void(const std::string&)>{} : progress);
+    if (!o.quiet) r.ticks = sphdrp::cli::stderr_progress();  // the starts, rate, ETA (progress_cli.hpp)
     sphdrp::cli::refuse_input_as_output(fields->given(), o.out);
     api::check_output_file(o.out);  // a FIFO or device is refused before the optimisation, not replaced
     const sphdrp::design::DesignResult res = sphdrp::design::design_kernel(r);

@@ -11,7 +11,6 @@
 // shell reports 130 / 143).
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +18,7 @@
 #include <string>
 
 #include "common.hpp"
+#include "progress_cli.hpp"
 #include "signals.hpp"
 #include "sphdrp/acoustics/duct_config.hpp"
 #include "sphdrp/api/duct.hpp"
@@ -33,21 +33,19 @@ void run(const sphdrp::cli::FieldOptions& fields) {
   const ac::DuctConfig c = ac::resolve_config(fields.given());
   api::check_output_directory(c.out, c.overwrite);  // refused before any other line
   sphdrp::cli::print_warnings("duct", c.warnings);  // a kernel file run off its design (also in summary.json)
-  const bool tty = ::isatty(fileno(stderr)) != 0;
   api::DuctProgress progress;
   if (!c.quiet) {
-    progress.say = [](const std::string& line) { std::fputs((line + "\n").c_str(), stderr); };
-    progress.step = [tty](long step, long total, double wall) {
-      const std::string line = fmt::format("duct: step {}/{} ({:.0f}%), {:.1f} s", step, total,
-                                           100.0 * static_cast<double>(step) / static_cast<double>(total), wall);
-      std::fputs(tty ? ("\r" + line + (step == total ? "\n" : "")).c_str() : (line + "\n").c_str(), stderr);
+    progress.say = [](const std::string& line) {
+      sphdrp::cli::end_progress_line();
+      std::fputs((line + "\n").c_str(), stderr);
     };
+    progress.ticks = sphdrp::cli::stderr_progress();  // steps, t, rate, ETA (progress_cli.hpp)
   }
   const sphdrp::cli::StopOnSignal signals;
   progress.stop = [] { return sphdrp::cli::StopOnSignal::answer(); };
   const api::DuctRun r = api::run_duct(c, progress);  // checks --out first, then writes as it goes
   if (const int sig = sphdrp::cli::StopOnSignal::received(); sig != 0) {
-    if (tty && !c.quiet) std::fputs("\n", stderr);  // end the progress line
+    sphdrp::cli::end_progress_line();
     const std::string what = r.interrupted ? fmt::format(
                                                  "stopped by {} after {} of {} steps; incomplete outputs (summary.json "
                                                  "\"complete\": false) in {}",
@@ -58,7 +56,7 @@ void run(const sphdrp::cli::FieldOptions& fields) {
     sphdrp::cli::exit_by_signal(sig);
   }
   if (!r.complete) {
-    if (tty && !c.quiet) std::fputs("\n", stderr);  // end the progress line
+    sphdrp::cli::end_progress_line();
     std::fputs(
         fmt::format("sphdrp duct: {}; incomplete outputs (summary.json \"complete\": false, {} of {} steps) in {}\n",
                     r.stopped_reason, r.steps, r.steps_planned, c.out)
@@ -68,8 +66,10 @@ void run(const sphdrp::cli::FieldOptions& fields) {
     std::fflush(stderr);
     std::exit(3);  // documented in apps/sphdrp/README.md and `sphdrp duct --help`
   }
-  if (!c.quiet)
+  if (!c.quiet) {
+    sphdrp::cli::end_progress_line();
     for (const auto& line : r.report) std::fputs((line + "\n").c_str(), stderr);
+  }
 }
 
 }  // namespace

@@ -94,6 +94,7 @@ void refuse_input_as_output(const Given& given, const std::string& out) {
 }
 
 void print_warnings(const std::string& command, const std::vector<std::string>& warnings) {
+  if (!warnings.empty()) end_progress_line();
   for (const std::string& w : warnings) std::fputs(fmt::format("{}: warning: {}\n", command, w).c_str(), stderr);
 }
 

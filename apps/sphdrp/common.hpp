@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "fields_cli.hpp"
+#include "progress_cli.hpp"
 #include "sphdrp/api/analysis.hpp"
 #include "sphdrp/api/document.hpp"
 #include "sphdrp/api/output.hpp"
@@ -53,7 +54,8 @@ void print_warnings(const std::string& command, const std::vector<std::string>& 
 [[nodiscard]] std::string conventions_help();
 
 /// A subcommand `name` of `parent` whose options are `table`'s fields plus --format/--out, and
-/// whose result is one Document: run(request, command_line) after FieldTable::apply.
+/// whose result is one Document: run(request, command_line) after FieldTable::apply. A request
+/// with members `quiet` and `progress` gets stderr_progress() unless quiet.
 template <class Req, class Run>
 CLI::App* add_document_command(CLI::App& parent, const std::string& name, const FieldTable<Req>& table, Run run) {
   struct State {
@@ -69,6 +71,13 @@ CLI::App* add_document_command(CLI::App& parent, const std::string& name, const 
     const Given given = state->fields.given();
     table.apply(req, given);
     refuse_input_as_output(given, state->out.out);
+    // A long computation's progress on stderr (progress_cli.hpp) unless --quiet; its checks
+    // come first, so bad input prints its one line and no progress.
+    if constexpr (requires {
+                    req.progress = ProgressCallback{};
+                    req.quiet;
+                  })
+      if (!req.quiet) req.progress = stderr_progress();
     const api::Document doc = run(req, command_line());
     print_warnings(table.command, doc.warnings);
     emit(doc, state->out);

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "common.hpp"
+#include "progress_cli.hpp"
 #include "sphdrp/api/document.hpp"
 #include "sphdrp/common/errors.hpp"
 
@@ -62,6 +63,7 @@ std::string one_line(std::string s) {
 }
 
 int fail(const std::string& where, const std::string& what, int status) {
+  sphdrp::cli::end_progress_line();  // a terminal's progress line, cut short by the error
   std::fputs(fmt::format("{}: {}\n", where, one_line(what)).c_str(), stderr);
   return status;
 }

@@ -158,11 +158,13 @@ kstar = _define(
     "points per wavelength PPW = 2 pi / k*dx.",
     "dict\n    kstar_dx, ppw (None when k*dx = 0), status, note, criterion, tol, the selection and "
     "``metadata``, as ``sphdrp kstar --format json``.", None,
-    ">>> import sphdrp\n>>> round(sphdrp.kstar(kernel='cubic', q=1.02)['kstar_dx'], 4)\n0.3812")
+    ">>> import sphdrp\n>>> round(sphdrp.kstar(kernel='cubic', q=1.02)['kstar_dx'], 4)\n0.3812",
+    python_defaults={"quiet": True})
 sweep = _define(
     "sweep", "sweep",
     "``sphdrp sweep``: k*dx against q = h/dx (Figure 4), with its local peaks.",
-    "dict\n    NumPy columns q, kstar_dx, ppw, neighbours and the list ``peaks``.", _document)
+    "dict\n    NumPy columns q, kstar_dx, ppw, neighbours and the list ``peaks``.", _document,
+    python_defaults={"quiet": True})
 stability = _define(
     "stability", "stability",
     "``sphdrp stability``: the exact stability limit C_max = nu_max / max_k |Ghat(k)| dx of the fully "
@@ -177,7 +179,8 @@ plan = _define(
     "predicted error against predicted wall time.",
     "dict\n    The problem, ``recommendation`` and ``best_builtin`` (None with ``builtin_reason``), "
     "``speedup_vs_builtin``, the table ``front`` as NumPy columns (with validate > 0 the table "
-    "``validation`` and the list ``front``) and ``infeasible``.", _document)
+    "``validation`` and the list ``front``) and ``infeasible``.", _document,
+    python_defaults={"quiet": True})
 paper = _define(
     "paper", "paper",
     "``sphdrp paper``: the paper's Figures 2-4 and its stated numbers beside the toolkit's. The files "

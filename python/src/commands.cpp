@@ -24,6 +24,7 @@
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
 #include "sphdrp/api/stability.hpp"
+#include "sphdrp/common/progress.hpp"
 #include "sphdrp/design/design.hpp"
 #include "sphdrp/kernels/kernel_file.hpp"
 
@@ -48,11 +49,23 @@ void warn(const std::vector<std::string>& warnings) {
     if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 2) != 0) throw py::error_already_set();
 }
 
+/// Progress of a long run with quiet=False: plain lines on stderr (every 5 % or 2 s, whichever
+/// is rarer; progress.hpp), written by the computation's calling thread without the GIL.
+ProgressCallback stderr_lines() {
+  return throttled(plain_lines_throttle(),
+                   [](const ProgressTick& t) { std::fputs((format_progress(t) + "\n").c_str(), stderr); });
+}
+
 template <class Req, class Compute>
 Command document_command(const FieldTable<Req>& table, const std::string& python_name, Compute compute) {
   return Command{table.infos(), [&table, python_name, compute](const Given& given) -> py::object {
                    Req req{};
                    table.apply(req, given);
+                   if constexpr (requires {
+                                   req.progress = ProgressCallback{};
+                                   req.quiet;
+                                 })
+                     if (!req.quiet) req.progress = stderr_lines();
                    api::Document doc;
                    {
                      py::gil_scoped_release release;
@@ -168,8 +181,9 @@ const std::map<std::string, Command>& commands() {
                         api::DesignOptions o;
                         api::design_fields().apply(o, given);
                         auto progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-                        const design::DesignRequest r = api::design_request(
+                        design::DesignRequest r = api::design_request(
                             o, provenance("design"), o.quiet ? std::function<void(const std::string&)>{} : progress);
+                        if (!o.quiet) r.ticks = stderr_lines();
                         std::optional<design::DesignResult> res;
                         std::string text;
                         {
@@ -194,6 +208,7 @@ const std::map<std::string, Command>& commands() {
                                 PendingSignal pending;
                                 api::DuctProgress progress;
                                 progress.stop = pending.predicate();
+                                if (!c.quiet) progress.ticks = stderr_lines();
                                 std::optional<api::DuctRun> r;
                                 {
                                   py::gil_scoped_release release;

@@ -15,5 +15,6 @@ if(TARGET sphdrp_cli_tests)
     stability_plan_api_test.cpp
     fields_test.cpp
     kernel_design_test.cpp
+    progress_cli_test.cpp
   )
 endif()

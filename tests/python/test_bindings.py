@@ -304,3 +304,20 @@ def test_paper_equals_cli(sp, cli, tmp_path):
     assert r["values"]["metadata"]["command_line"] == py_cmd
     with pytest.raises(ValueError, match=r"^q_step: 1 must be finite and in \(0, 0.5\]$"):
         sp.paper(q_step=1)
+
+
+def test_progress_is_silent_by_default_and_plain_lines_with_quiet_false(sp, capfd):
+    """Python is quiet by default (quiet=True); quiet=False prints the command line's plain
+    progress lines on stderr (docs/conventions.md, "Progress"), and the result is the same."""
+    import re
+    args = dict(kernel="cubic", all_directions=True, q_min=0.8, q_max=3.0, q_step=0.0005, threads=1)
+    loud = sp.sweep(**args, quiet=False)
+    err = capfd.readouterr().err
+    lines = err.splitlines()
+    pattern = re.compile(r"sweep: (\d+)/(\d+) q values \(\d+%\), [0-9.e+]+ q values/s, elapsed .+, ETA .+")
+    assert len(lines) >= 2 and all(pattern.fullmatch(line) for line in lines), err
+    last = pattern.fullmatch(lines[-1])
+    assert last.group(1) == last.group(2)
+    quiet = sp.sweep(**args)
+    assert capfd.readouterr().err == ""
+    assert np.array_equal(loud["kstar_dx"], quiet["kstar_dx"])

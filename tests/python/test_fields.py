@@ -12,7 +12,7 @@ from conftest import run_cli
 
 COMMANDS = {"kernels_eval": "kernels eval", "curve": "curve", "kstar": "kstar", "sweep": "sweep",
             "stability": "stability", "plan": "plan", "paper": "paper", "design": "design", "duct": "duct"}
-PYTHON_DEFAULTS = {"design": {"quiet": True}, "duct": {"quiet": True}}
+PYTHON_DEFAULTS = {name: {"quiet": True} for name in ("design", "duct", "kstar", "sweep", "plan")}
 
 
 @pytest.mark.parametrize("name", sorted(COMMANDS))

@@ -177,7 +177,7 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
     r.mean_pressure_begin = solver.mean_pressure();
   }
   const auto start = clock::now();
-  const long report_every = std::max(1L, steps / 20);
+  const long report_every = std::max(1L, steps / 200);  // every 0.5 %: a terminal's line moves
   std::vector<ProbeRow> rows(r.probes.size());
   for (long n = 0; n < steps; ++n) {
     if (cb.stop) {

@@ -199,7 +199,7 @@ struct ProbeRow {
 };
 
 struct RunCallbacks {
-  /// Called every few percent with (step, total steps, elapsed wall seconds).
+  /// Called every 0.5 % of the steps with (step, total steps, elapsed wall seconds).
   std::function<void(long, long, double)> progress;
   /// Called after steps 0, N, 2N... when vtk_every = N > 0 (and after the last step).
   std::function<void(const DuctSolver&)> snapshot;

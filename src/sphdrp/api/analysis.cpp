@@ -343,7 +343,8 @@ KstarResult kstar(const KstarRequest& req) {
   if (req.all_directions && req.op.theta_deg != 0.0) throw invalid_input("", "`theta` excludes `all_directions`");
   r.op = resolve(req.op);
   if (req.all_directions) {
-    const DirectionalMinimum m = deviating_point_all_directions(r.op.op, r.op.lattice, r.op.form, s);
+    const DirectionalMinimum m = deviating_point_all_directions(r.op.op, r.op.lattice, r.op.form, s,
+                                                                req.quiet ? ProgressCallback{} : req.progress);
     r.point = m.point;
     r.theta_deg = m.theta_deg;
     r.elevation_deg = m.elevation_deg;
@@ -418,6 +419,7 @@ SweepOutput run_sweep(const SweepRequest& req) {
   st.deviation.tol = req.tol;
   st.threads = static_cast<unsigned>(req.threads);
   st.min_prominence = req.min_prominence;
+  if (!req.quiet) st.progress = req.progress;
   validate(st.deviation);
   const std::vector<double> grid = sweep_grid(req.q_min, req.q_max, req.q_step);
   out.q_floor = 1.0 / k.support_factor();
@@ -537,6 +539,10 @@ FieldInfo criterion_option() {
 
 FieldInfo tol_option() { return {.name = "tol", .help = "tolerance of the criterion", .range = "> 0"}; }
 
+FieldInfo quiet_option() {
+  return {.name = "quiet", .help = "no progress lines on stderr (rate, elapsed, ETA)", .range = "a flag"};
+}
+
 FieldInfo all_directions_option(std::string help) {
   return {.name = "all_directions", .help = std::move(help), .range = "a flag", .excludes = {"theta"}};
 }
@@ -614,6 +620,8 @@ const FieldTable<KstarRequest>& kstar_fields() {
                               "symmetry sector, refined); theta_deg then reports the "
                               "minimising direction"),
         [](auto& r) -> auto& { return r.all_directions; }));
+    t.fields.push_back(bind<R>(
+        quiet_option(), [](auto& r) -> auto& { return r.quiet; }));
     return t;
   }();
   return tbl;
@@ -665,6 +673,8 @@ const FieldTable<SweepRequest>& sweep_fields() {
                .help = "worker threads, 0 = all cores (the result does not depend on it)",
                .range = "an integer in 0..1024"},
               [](auto& r) -> auto& { return r.threads; }),
+          bind<R>(
+              quiet_option(), [](auto& r) -> auto& { return r.quiet; }),
       }};
   return t;
 }

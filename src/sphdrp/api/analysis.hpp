@@ -14,6 +14,7 @@
 #include "sphdrp/api/document.hpp"
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/fields.hpp"
+#include "sphdrp/common/progress.hpp"
 #include "sphdrp/dispersion/deviating_point.hpp"
 #include "sphdrp/dispersion/sweep.hpp"
 #include "sphdrp/kernels/kernel.hpp"
@@ -150,6 +151,9 @@ struct KstarRequest {
   double tol = 0.005;
   bool all_directions = false;
   double kdx_max = sphdrp::pi;
+  bool quiet = false;  ///< no progress (a 3D all_directions search counts its directions)
+  /// Where progress goes (progress.hpp), unless quiet; set by the front end, not a field.
+  ProgressCallback progress;
 };
 struct KstarResult {
   ResolvedOperator op;
@@ -181,7 +185,10 @@ struct SweepRequest {
   double q_max = 5.0;
   double q_step = 0.01;
   double min_prominence = 0.005;
-  int threads = 0;  ///< 0..1024 (0: all cores)
+  int threads = 0;     ///< 0..1024 (0: all cores)
+  bool quiet = false;  ///< no progress (the q values done)
+  /// Where progress goes (progress.hpp), unless quiet; set by the front end, not a field.
+  ProgressCallback progress;
 };
 struct SweepOutput {
   std::string kernel;
@@ -215,6 +222,7 @@ struct SweepOutput {
 [[nodiscard]] FieldInfo criterion_option();
 [[nodiscard]] FieldInfo tol_option();
 [[nodiscard]] FieldInfo all_directions_option(std::string help);
+[[nodiscard]] FieldInfo quiet_option();
 
 /// The operator selection fields (kernel, q, dim, lattice, stencil, theta, elevation, form,
 /// correction) of a request whose member `op` is an OperatorRequest.

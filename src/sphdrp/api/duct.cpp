@@ -135,10 +135,22 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFile
       return why;
     };
   ac::RunCallbacks cb;
-  if (progress.step || stream)
+  if (progress.step || progress.ticks || stream)
     cb.progress = [&](long step, long total, double wall) {
       if (stream) stream->flush();  // what a progress report counts is on disk
       if (progress.step) progress.step(step, total, wall);
+      if (progress.ticks) {
+        ProgressTick t;
+        t.what = "duct";
+        t.unit = "steps";
+        t.done = step;
+        t.total = total;
+        t.elapsed_s = wall;
+        t.simulated_s = static_cast<double>(step) * c.dt;
+        t.work_per_unit = static_cast<double>(solver.scene().size());
+        t.work_unit = "particle-steps";
+        progress.ticks(t);
+      }
     };
   cb.stop = stop;
   if (stream) {

@@ -9,13 +9,17 @@
 
 #include "sphdrp/acoustics/duct_config.hpp"
 #include "sphdrp/common/fields.hpp"
+#include "sphdrp/common/progress.hpp"
 
 namespace sphdrp::api {
 
 /// What a duct run reports while it runs, and when it stops early; each may be empty.
 struct DuctProgress {
-  std::function<void(long step, long total, double wall_s)> step;  ///< every few percent
-  std::function<void(const std::string& line)> say;                ///< setup, warnings, the closing lines
+  std::function<void(long step, long total, double wall_s)> step;  ///< every 0.5 % of the steps
+  /// The same reports as a ProgressTick ("duct", steps, with the simulated time and the
+  /// particles per step for particle-steps/s; progress.hpp).
+  ProgressCallback ticks;
+  std::function<void(const std::string& line)> say;  ///< setup, warnings, the closing lines
   /// Asked before every step (of the run and of a --pml-reference run); a non-empty answer
   /// ("SIGTERM") stops the run there: the outputs so far are written, summary.json with
   /// "complete": false and "stopped_reason" the answer. No global state: the front end decides

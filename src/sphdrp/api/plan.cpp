@@ -277,6 +277,7 @@ Document plan(const PlanRequest& req, const std::string& command_line) {
   if (req.max_cfl_fraction) po.max_cfl_fraction = *req.max_cfl_fraction;
   if (req.refine) po.refine = *req.refine;
   po.threads = static_cast<unsigned>(req.threads);
+  if (!req.quiet) po.progress = req.progress;
   if (req.calibrate) po.cost = plan::calibrate_cost_model();
   if (req.cost_t_particle) po.cost.t_particle = *req.cost_t_particle;
   if (req.cost_t_pair) po.cost.t_pair = *req.cost_t_pair;
@@ -503,6 +504,8 @@ const FieldTable<PlanRequest>& plan_fields() {
     add(
         {.name = "threads", .help = "threads for the enumeration (0: all)", .range = "an integer in 0..1024"},
         [](auto& r) -> auto& { return r.threads; });
+    add(
+        quiet_option(), [](auto& r) -> auto& { return r.quiet; });
     return t;
   }();
   return tbl;

@@ -25,6 +25,7 @@
 
 #include "sphdrp/api/document.hpp"
 #include "sphdrp/common/fields.hpp"
+#include "sphdrp/common/progress.hpp"
 #include "sphdrp/dispersion/gradient_operator.hpp"  // Vec3
 #include "sphdrp/lattice/lattice.hpp"
 
@@ -64,6 +65,9 @@ struct PlanRequest {
   // ---- validation on the duct -------------------------------------------------------------
   int validate = 0;                  ///< 0..100 front settings run on the duct
   double validate_max_wall = 120.0;  ///< largest predicted wall time (s) of a validation run, > 0
+  bool quiet = false;                ///< no progress (the enumeration's candidates)
+  /// Where progress goes (progress.hpp), unless quiet; set by the front end, not a field.
+  ProgressCallback progress;
 };
 
 /// Checks the options the planner does not check itself, in the CLI's option order; throws

@@ -43,6 +43,7 @@
 #include <optional>
 #include <string>
 
+#include "sphdrp/common/progress.hpp"
 #include "sphdrp/dispersion/deviating_point.hpp"
 #include "sphdrp/dispersion/time_integrator.hpp"
 #include "sphdrp/kernels/kernel.hpp"
@@ -96,6 +97,9 @@ struct DesignRequest {
   std::string command;         ///< provenance: the command line
   /// Progress lines (stderr in the CLI); may be empty.
   std::function<void(const std::string&)> progress;
+  /// Counted progress ("design", the local runs of the multi-start against `starts`, with
+  /// rate and ETA; progress.hpp), on the calling thread; may be empty.
+  ProgressCallback ticks;
 };
 
 /// Throws sphdrp::invalid_input naming the request field ("radius", "robust_q") for an invalid request.

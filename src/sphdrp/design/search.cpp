@@ -6,6 +6,7 @@
 #include <random>
 
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/progress.hpp"
 #include "sphdrp/design/measurement.hpp"
 #include "sphdrp/design/objectives.hpp"
 
@@ -64,6 +65,9 @@ SearchResult search(DesignProblem& pb, std::chrono::steady_clock::time_point t0)
   RunResult best_run;
   std::vector<double> best_p;
   const int starts = req.objective == ObjectiveKind::tam_webb ? 1 : req.starts;
+  // The starts against their count (rate and ETA from the first start on: the eta sweep before
+  // costs differently).
+  ProgressMeter meter(req.ticks, "design", "starts", starts);
   for (int s = 0; s < starts; ++s) {
     std::vector<double> ps = p0;
     if (s > 0)
@@ -78,6 +82,7 @@ SearchResult search(DesignProblem& pb, std::chrono::steady_clock::time_point t0)
         "design: start {}/{}: NLopt {} {} after {} evaluations, violation {:.2g}, surrogate {:.4f}, "
         "measured k*dx = {:.4f} ({:.1f} s)",
         s + 1, starts, algorithm, rr.status_name, rr.evaluations, rr.max_violation, rr.x.back(), sc, elapsed()));
+    meter.advance();
     if (best_p.empty() || (feasible && sc > best_score) ||
         (best_score < 0.0 && rr.max_violation < best_run.max_violation)) {
       best_run = rr;

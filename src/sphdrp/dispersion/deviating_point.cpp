@@ -349,7 +349,7 @@ DeviatingPoint deviating_point(const GradientOperator& op, const Vec3& direction
 }
 
 DirectionalMinimum deviating_point_all_directions(const GradientOperator& op, const Lattice& lattice, SymbolForm form,
-                                                  const DeviationSettings& s) {
+                                                  const DeviationSettings& s, const ProgressCallback& progress) {
   validate(s);
   DirectionalMinimum best;
   best.point.kstar_dx = std::numeric_limits<double>::infinity();
@@ -367,13 +367,32 @@ DirectionalMinimum deviating_point_all_directions(const GradientOperator& op, co
                                        [&](double th) { return deviating_point(op, direction_vector(th), form, s); });
   // 3D cubic: fundamental domain x >= y >= z >= 0: azimuth in [0, 45], elevation in
   // [0, atan(sin(azimuth))], 1-degree grid.
+  auto elevations = [](int i, double& elmax) {
+    elmax = std::atan(std::sin(i * pi / 180.0)) * 180.0 / pi;
+    const int ne = std::max(0, static_cast<int>(std::floor(elmax)));
+    return ne;
+  };
+  long long directions = 0;
+  for (int i = 0; i <= 45; ++i) {
+    double elmax = 0.0;
+    const int ne = elevations(i, elmax);
+    directions += ne + 1 + (elmax > ne ? 1 : 0);
+  }
+  ProgressMeter meter(progress, "kstar", "directions", directions);
   for (int i = 0; i <= 45; ++i) {
     const double th = i;
-    const double elmax = std::atan(std::sin(th * pi / 180.0)) * 180.0 / pi;
-    const int ne = std::max(0, static_cast<int>(std::floor(elmax)));
-    for (int j = 0; j <= ne; ++j) consider(th, j);
-    if (elmax > ne) consider(th, elmax);
+    double elmax = 0.0;
+    const int ne = elevations(i, elmax);
+    for (int j = 0; j <= ne; ++j) {
+      consider(th, j);
+      meter.advance();
+    }
+    if (elmax > ne) {
+      consider(th, elmax);
+      meter.advance();
+    }
   }
+  meter.finish();
   return best;
 }
 

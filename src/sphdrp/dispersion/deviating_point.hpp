@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "sphdrp/common/constants.hpp"
+#include "sphdrp/common/progress.hpp"
 #include "sphdrp/dispersion/modified_wavenumber.hpp"
 
 namespace sphdrp {
@@ -64,8 +65,11 @@ struct DirectionalMinimum {
 
 /// Minimum of k*dx over all directions: sampled over the lattice's symmetry sector
 /// (every 0.5 degrees in 2D, a 1-degree triangle grid of the cubic fundamental domain in 3D),
-/// then refined by golden-section search around the smallest sample.
+/// then refined by golden-section search around the smallest sample. `progress` (may be
+/// empty) counts the directions of the 3D grid ("kstar", progress.hpp); 1D and 2D take
+/// milliseconds and report nothing.
 [[nodiscard]] DirectionalMinimum deviating_point_all_directions(const GradientOperator& op, const Lattice& lattice,
-                                                                SymbolForm form, const DeviationSettings& s);
+                                                                SymbolForm form, const DeviationSettings& s,
+                                                                const ProgressCallback& progress = {});
 
 }  // namespace sphdrp

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/progress.hpp"
 
 namespace sphdrp {
 namespace {
@@ -144,6 +145,9 @@ SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSetti
   unsigned threads = st.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : st.threads;
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, qs.size() / 16)));
 
+  // q values done, counted by every thread; reported from this one (after each of its
+  // points and once the workers have joined).
+  ProgressMeter meter(st.progress, "sweep", "q values", static_cast<long long>(qs.size()));
   std::exception_ptr error;
   std::mutex error_mutex;
   auto work = [&](std::size_t begin, std::size_t end) {
@@ -162,6 +166,7 @@ SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSetti
           std::vector<double> s(harmonics.begin(), harmonics.begin() + static_cast<std::ptrdiff_t>(c.size()));
           const ModifiedWavenumber mw(std::move(s), std::move(c));
           sp.point = deviating_point(mw, st.deviation);
+          meter.advance();
           continue;
         }
         const GradientOperator op = with_correction(sph_gradient(kernel, q, lattice, &neighbours), st.correction);
@@ -172,6 +177,7 @@ SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSetti
         } else {
           sp.point = deviating_point(op, st.direction, st.form, st.deviation);
         }
+        meter.advance();
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(error_mutex);
@@ -191,6 +197,7 @@ SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSetti
   drain();
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
+  meter.finish();
   result.peaks = find_peaks(result.points, st.min_prominence);
   return result;
 }

@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "sphdrp/common/progress.hpp"
 #include "sphdrp/dispersion/deviating_point.hpp"
 
 namespace sphdrp {
@@ -18,6 +19,9 @@ struct SweepSettings {
   DeviationSettings deviation;
   unsigned threads = 0;           ///< 0: std::thread::hardware_concurrency()
   double min_prominence = 0.005;  ///< a peak must stand this far above its surroundings
+  /// Progress ("sweep", counting q values): called on the calling thread only (progress.hpp);
+  /// empty: none.
+  ProgressCallback progress;
 };
 
 struct SweepPoint {

@@ -7,6 +7,7 @@
 
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/progress.hpp"
 #include "sphdrp/dispersion/resolution.hpp"
 
 namespace sphdrp::plan::detail {
@@ -137,10 +138,15 @@ Enumeration::Enumeration(const Problem& pr, const PlanOptions& opt)
     for (double q : choices[c].q_values) ops.push_back({c, q, {}, 1.0, {}, std::nullopt, false});
   combos.resize(ops.size());
   std::atomic<std::size_t> next{0};
+  ProgressMeter meter(opt.progress, "plan", "candidates", static_cast<long long>(ops.size()));
   auto work = [&] {
     for (std::size_t i = next++; i < ops.size(); i = next++) {
       Operator& o = ops[i];
       const KernelChoice& ch = choices[o.choice];
+      struct Count {  // the candidate is done however the body ends
+        ProgressMeter& m;
+        ~Count() { m.advance(); }
+      } count{meter};
       try {
         const GradientOperator op = with_correction(sph_gradient(ch.kernel, o.q, lattice), ch.correction);
         const StabilityReport rep = stability_report(op, lattice);
@@ -165,6 +171,7 @@ Enumeration::Enumeration(const Problem& pr, const PlanOptions& opt)
     }
   };
   run_on_threads(opt.threads, ops.size(), work);
+  meter.finish();
 }
 
 Setting Enumeration::setting(std::size_t choice, double q, Integrator integ, double cfl, double fraction, double limit,

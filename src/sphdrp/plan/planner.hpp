@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "sphdrp/common/progress.hpp"
 #include "sphdrp/dispersion/fully_discrete.hpp"
 #include "sphdrp/kernels/kernel.hpp"
 #include "sphdrp/plan/cost_model.hpp"
@@ -91,6 +92,9 @@ struct PlanOptions {
   int samples = 160;               ///< geometric x samples between kdx_min / 10 and pi
   CostModel cost;
   unsigned threads = 0;  ///< 0: hardware concurrency
+  /// Progress of the enumeration ("plan", counting the candidate operators: kernel choice x q),
+  /// called on the calling thread only (progress.hpp); empty: none.
+  ProgressCallback progress;
 };
 
 /// A fully specified run and its predictions.

@@ -1,0 +1,100 @@
+// Progress on stderr (docs/conventions.md, "Progress"): a run long enough to report writes
+// lines of the documented form when stderr is not a terminal, none with --quiet, and stdout is
+// the same either way; bad input prints its one error line and no progress.
+
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/temp_files.hpp"
+#include "common/test_support.hpp"
+
+namespace {
+
+using sphdrp::test::CliRun;
+using sphdrp::test::TempDir;
+
+std::vector<std::string> lines_of(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// "<what>: <done>/<total> <unit> (<pct>%)[, t = <t> s], <rate> <unit>/s[, <rate> particle-steps/s],
+// elapsed <d>, ETA <d>"
+const std::string number = R"([0-9]+(\.[0-9]+)?(e[+-][0-9]+)?)";
+const std::string duration = R"(([0-9]+\.[0-9] s|[0-9]+ min [0-9]{2} s|[0-9]+ h [0-9]{2} min))";
+
+std::vector<std::string> matching(const std::vector<std::string>& lines, const std::regex& re) {
+  std::vector<std::string> out;
+  for (const auto& l : lines)
+    if (std::regex_match(l, re)) out.push_back(l);
+  return out;
+}
+
+// A sweep over all directions of the square lattice: a few seconds, more than the 2 s before a
+// first line.
+const char* long_sweep = "sweep --kernel cubic --all-directions --q-min 0.8 --q-max 3 --q-step 0.0005 --threads 1";
+
+TEST(ProgressCli, SweepWritesPlainProgressLinesAndQuietNone) {
+  const CliRun r = sphdrp::test::run_cli(long_sweep);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::regex re("sweep: ([0-9]+)/([0-9]+) q values \\([0-9]+%\\), " + number + " q values/s, elapsed " +
+                      duration + ", ETA " + duration);
+  const std::vector<std::string> all = lines_of(r.err);
+  const std::vector<std::string> progress = matching(all, re);
+  ASSERT_GE(progress.size(), 2u) << r.err;          // at least one line during the run and the last
+  EXPECT_EQ(progress.size(), all.size()) << r.err;  // nothing else on stderr
+  EXPECT_LE(progress.size(), 22u) << r.err;         // every 5 % at most, and the last
+  EXPECT_EQ(r.err.find('\r'), std::string::npos);   // not a terminal: plain lines
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(progress.back(), m, re));
+  EXPECT_EQ(m[1].str(), m[2].str()) << progress.back();  // the last line: all done
+  EXPECT_NE(progress.back().find("ETA 0.0 s"), std::string::npos) << progress.back();
+
+  const CliRun q = sphdrp::test::run_cli(std::string(long_sweep) + " --quiet");
+  ASSERT_EQ(q.status, 0) << q.err;
+  EXPECT_EQ(q.err, "");
+  EXPECT_EQ(q.out, r.out);  // the document does not depend on the progress
+}
+
+TEST(ProgressCli, DuctWritesStepsSimulatedTimeAndRates) {
+  TempDir tmp;
+  const std::string out = (tmp.path / "run").string();
+  const std::string args = "duct --dx 0.002 --dt 5e-6 --t-end 2.5e-4 --out '" + out + "'";
+  const CliRun r = sphdrp::test::run_cli(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::regex re("duct: ([0-9]+)/([0-9]+) steps \\([0-9]+%\\), t = " + number + " s, " + number + " steps/s, " +
+                      number + " particle-steps/s, elapsed " + duration + ", ETA " + duration);
+  const std::vector<std::string> progress = matching(lines_of(r.err), re);
+  ASSERT_GE(progress.size(), 2u) << r.err;
+  EXPECT_LE(progress.size(), 22u) << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(progress.back(), m, re));
+  EXPECT_EQ(m[1].str(), m[2].str()) << progress.back();
+
+  const CliRun q = sphdrp::test::run_cli(args + " --overwrite --quiet");
+  ASSERT_EQ(q.status, 0) << q.err;
+  EXPECT_EQ(q.err, "");
+}
+
+TEST(ProgressCli, BadInputPrintsOneLineAndNoProgress) {
+  // Refused before the computation starts: only the error line, though progress is on.
+  for (const std::string args : {std::string(long_sweep) + " --tol -1", std::string(long_sweep) + " --q-max 1001",
+                                 std::string("duct --length 1.5 --height 0.06 --t-end 12e-3 --dt -1"),
+                                 std::string("kstar --kernel cubic --q 1.02 --dim 3 --all-directions --tol 0"),
+                                 std::string("plan --fmax 1000 --distance 2 --max-phase-error -1")}) {
+    const CliRun r = sphdrp::test::run_cli(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    const std::vector<std::string> lines = lines_of(r.err);
+    ASSERT_EQ(lines.size(), 1u) << args << ": " << r.err;
+    EXPECT_EQ(lines[0].rfind("sphdrp ", 0), 0u) << lines[0];
+    EXPECT_EQ(r.out, "") << args;
+  }
+}
+
+}  // namespace
