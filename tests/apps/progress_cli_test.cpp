@@ -36,9 +36,9 @@ std::vector<std::string> matching(const std::vector<std::string>& lines, const s
   return out;
 }
 
-// A sweep over all directions of the square lattice: a few seconds, more than the 2 s before a
+// A sweep over all directions of the square lattice: 5 s or more, more than the 2 s before a
 // first line.
-const char* long_sweep = "sweep --kernel cubic --all-directions --q-min 0.8 --q-max 3 --q-step 0.0005 --threads 1";
+const char* long_sweep = "sweep --kernel cubic --all-directions --q-min 0.8 --q-max 3 --q-step 0.0002 --threads 1";
 
 TEST(ProgressCli, SweepWritesPlainProgressLinesAndQuietNone) {
   const CliRun r = sphdrp::test::run_cli(long_sweep);
@@ -59,7 +59,15 @@ TEST(ProgressCli, SweepWritesPlainProgressLinesAndQuietNone) {
   const CliRun q = sphdrp::test::run_cli(std::string(long_sweep) + " --quiet");
   ASSERT_EQ(q.status, 0) << q.err;
   EXPECT_EQ(q.err, "");
-  EXPECT_EQ(q.out, r.out);  // the document does not depend on the progress
+  // The document does not depend on the progress (its metadata's command line aside).
+  auto without_command_line = [](const std::string& doc) {
+    std::string out;
+    for (const auto& l : lines_of(doc))
+      if (l.rfind("# command_line: ", 0) != 0) out += l + "\n";
+    return out;
+  };
+  EXPECT_EQ(without_command_line(q.out), without_command_line(r.out));
+  EXPECT_NE(without_command_line(r.out), "");
 }
 
 TEST(ProgressCli, DuctWritesStepsSimulatedTimeAndRates) {

@@ -310,7 +310,7 @@ def test_progress_is_silent_by_default_and_plain_lines_with_quiet_false(sp, capf
     """Python is quiet by default (quiet=True); quiet=False prints the command line's plain
     progress lines on stderr (docs/conventions.md, "Progress"), and the result is the same."""
     import re
-    args = dict(kernel="cubic", all_directions=True, q_min=0.8, q_max=3.0, q_step=0.0005, threads=1)
+    args = dict(kernel="cubic", all_directions=True, q_min=0.8, q_max=3.0, q_step=0.0002, threads=1)
     loud = sp.sweep(**args, quiet=False)
     err = capfd.readouterr().err
     lines = err.splitlines()
