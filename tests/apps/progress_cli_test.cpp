@@ -17,7 +17,7 @@ namespace {
 using sphdrp::test::CliRun;
 using sphdrp::test::TempDir;
 
-std::vector<std::string> lines_of(const std::string& s) {
+std::vector<std::string> stderr_lines(const std::string& s) {
   std::vector<std::string> out;
   std::istringstream in(s);
   for (std::string line; std::getline(in, line);) out.push_back(line);
@@ -45,7 +45,7 @@ TEST(ProgressCli, SweepWritesPlainProgressLinesAndQuietNone) {
   ASSERT_EQ(r.status, 0) << r.err;
   const std::regex re("sweep: ([0-9]+)/([0-9]+) q values \\([0-9]+%\\), " + number + " q values/s, elapsed " +
                       duration + ", ETA " + duration);
-  const std::vector<std::string> all = lines_of(r.err);
+  const std::vector<std::string> all = stderr_lines(r.err);
   const std::vector<std::string> progress = matching(all, re);
   ASSERT_GE(progress.size(), 2u) << r.err;          // at least one line during the run and the last
   EXPECT_EQ(progress.size(), all.size()) << r.err;  // nothing else on stderr
@@ -62,7 +62,7 @@ TEST(ProgressCli, SweepWritesPlainProgressLinesAndQuietNone) {
   // The document does not depend on the progress (its metadata's command line aside).
   auto without_command_line = [](const std::string& doc) {
     std::string out;
-    for (const auto& l : lines_of(doc))
+    for (const auto& l : stderr_lines(doc))
       if (l.rfind("# command_line: ", 0) != 0) out += l + "\n";
     return out;
   };
@@ -78,7 +78,7 @@ TEST(ProgressCli, DuctWritesStepsSimulatedTimeAndRates) {
   ASSERT_EQ(r.status, 0) << r.err;
   const std::regex re("duct: ([0-9]+)/([0-9]+) steps \\([0-9]+%\\), t = " + number + " s, " + number + " steps/s, " +
                       number + " particle-steps/s, elapsed " + duration + ", ETA " + duration);
-  const std::vector<std::string> progress = matching(lines_of(r.err), re);
+  const std::vector<std::string> progress = matching(stderr_lines(r.err), re);
   ASSERT_GE(progress.size(), 2u) << r.err;
   EXPECT_LE(progress.size(), 22u) << r.err;
   std::smatch m;
@@ -98,7 +98,7 @@ TEST(ProgressCli, BadInputPrintsOneLineAndNoProgress) {
                                  std::string("plan --fmax 1000 --distance 2 --max-phase-error -1")}) {
     const CliRun r = sphdrp::test::run_cli(args);
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
-    const std::vector<std::string> lines = lines_of(r.err);
+    const std::vector<std::string> lines = stderr_lines(r.err);
     ASSERT_EQ(lines.size(), 1u) << args << ": " << r.err;
     EXPECT_EQ(lines[0].rfind("sphdrp ", 0), 0u) << lines[0];
     EXPECT_EQ(r.out, "") << args;
