@@ -189,9 +189,10 @@ TEST(DuctRecordToml, ReadsBackToTheSameOptionsToTheLastBit) {
   EXPECT_EQ(back.t_end, c.effective_t_end());  // as used
   EXPECT_EQ(*back.t0, c.source_delay());
   EXPECT_EQ(back.out, DuctConfig{}.out);  // `out` is a comment
-  // Every option that describes the run was set from the file.
+  // Every option that describes the run and has a value was set from the file.
+  const auto recorded = recorded_options(c);
   for (const auto& f : duct_fields().fields) {
-    if (describes_the_run(f.info)) {
+    if (describes_the_run(f.info) && !recorded.at(spell_parameter(f.info.name, sphdrp::Spelling::toml)).is_null()) {
       EXPECT_NE(std::find(set.begin(), set.end(), f.info.name), set.end()) << f.info.name;
     }
   }

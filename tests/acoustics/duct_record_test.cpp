@@ -91,6 +91,22 @@ TEST(DuctRecord, RunTomlReproducesTheProbeRecordsExactly) {
   EXPECT_NE(record_probes(plain)[0], first[0]);
 }
 
+TEST(DuctRecord, EverySourceAndSchemeSettingReplaysFromItsRecord) {
+  // Options that only apply with another one (bandwidth: gaussian; frequency, cycles: tone
+  // burst) must be recorded so that the record is accepted again, not refused.
+  for (const std::string options : {"--source tone-burst", "--source tone-burst --frequency 400 --cycles 3",
+                                    "--bandwidth 800 --correction first-moment", "--source tone-burst --t0 1e-4"}) {
+    TempDir tmp;
+    const fs::path dir = tmp.path / "run", again = tmp.path / "again";
+    const CliRun r = record_duct(tmp.path, fmt::format("{} {} --out '{}'", record_small, options, dir.string()));
+    ASSERT_EQ(r.status, 0) << options << ": " << r.err;
+    const CliRun r2 = record_duct(
+        tmp.path, fmt::format("--config '{}' --out '{}' --quiet", (dir / "run.toml").string(), again.string()));
+    ASSERT_EQ(r2.status, 0) << options << ": " << r2.err << slurp(dir / "run.toml");
+    EXPECT_EQ(record_probes(dir), record_probes(again)) << options;
+  }
+}
+
 TEST(DuctRecord, OptionsGivenOverrideTheRecordOutAmongThem) {
   TempDir tmp;
   const fs::path dir = tmp.path / "run", other = tmp.path / "other";

@@ -71,9 +71,10 @@ TEST(ProgressCli, SweepWritesPlainProgressLinesAndQuietNone) {
 }
 
 TEST(ProgressCli, DuctWritesStepsSimulatedTimeAndRates) {
+  // 500 steps of 453,000 particles: several seconds, past the 2 s before the first plain line.
   TempDir tmp;
   const std::string out = (tmp.path / "run").string();
-  const std::string args = "duct --dx 0.002 --dt 5e-6 --t-end 2.5e-4 --out '" + out + "'";
+  const std::string args = "duct --dx 0.002 --dt 5e-6 --t-end 2.5e-3 --out '" + out + "'";
   const CliRun r = sphdrp::test::run_cli(args);
   ASSERT_EQ(r.status, 0) << r.err;
   const std::regex re("duct: ([0-9]+)/([0-9]+) steps \\([0-9]+%\\), t = " + number + " s, " + number + " steps/s, " +

@@ -591,6 +591,8 @@ FieldJson recorded_options(const DuctConfig& config, const std::optional<std::st
   FieldJson out = FieldJson::object();
   for (const auto& f : duct_fields().fields)
     if (describes_the_run(f.info)) out[spell_parameter(f.info.name, Spelling::toml)] = f.get(c);
+  // The Gaussian's bandwidth does not apply to a tone burst (and is refused with it): not set.
+  if (c.source == SourceKind::tone_burst) out[spell_parameter("bandwidth", Spelling::toml)] = nullptr;
   return out;
 }
 
