@@ -41,11 +41,7 @@ DuctConfig box(sphdrp::Integrator integrator, double dt_factor, long steps) {
 }
 using test::seed_noise;
 
-double max_abs(const std::vector<double>& f) {
-  double m = 0.0;
-  for (double x : f) m = std::max(m, std::abs(x));
-  return m;
-}
+using sphdrp::test::max_abs;
 
 /// A tiny duct (inflow zone, walls, PML): 0.6 m x 0.12 m.
 DuctConfig tiny_duct(long steps) {

@@ -25,11 +25,7 @@ DuctConfig small_duct() {
   return c;
 }
 
-double max_abs(const std::vector<double>& a) {
-  double m = 0.0;
-  for (double x : a) m = std::max(m, std::abs(x));
-  return m;
-}
+using sphdrp::test::max_abs;
 
 struct Fields {
   std::vector<double> gx, gy, dx, dy;

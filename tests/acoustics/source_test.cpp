@@ -46,7 +46,7 @@ std::complex<double> numerical_spectrum(const IncidentPulse& p, double omega) {
   return s * h;
 }
 
-sphdrp::GradientOperator cubic(double q) {
+sphdrp::GradientOperator square_cubic(double q) {
   return sphdrp::sph_gradient(sphdrp::builtin_kernel("cubic"), q, sphdrp::Lattice(sphdrp::LatticeKind::square));
 }
 
@@ -190,7 +190,7 @@ DuctConfig corrected_duct() {
 // bulk it is the analysis's first_moment_corrected operator applied to the neighbours.
 TEST(FirstMomentCorrection, IsMInverseTimesTheUncorrectedOperatorOnEveryRow) {
   const double q = 1.02;
-  const auto op = cubic(q);
+  const auto op = square_cubic(q);
   const auto corrected = sphdrp::with_correction(op, sphdrp::Correction::first_moment);
   const DuctConfig c = corrected_duct();
   const DuctScene scene(c, sphdrp::builtin_kernel("cubic").support_factor() * q);
@@ -257,7 +257,7 @@ TEST(FirstMomentCorrection, IsMInverseTimesTheUncorrectedOperatorOnEveryRow) {
 // linear in x is even about the walls), the uncorrected ones off by the first moment.
 TEST(FirstMomentCorrection, LinearFieldsAlongTheDuctAreExact) {
   const double q = 2.02, slope = 3.0;
-  const auto op = cubic(q);
+  const auto op = square_cubic(q);
   const DuctConfig c = corrected_duct();
   const double support = sphdrp::builtin_kernel("cubic").support_factor() * q;
   const DuctScene scene(c, support);
@@ -313,7 +313,7 @@ TEST(MeasurePhaseSpeed, UnwrapsADelayOfManyPeriods) {
     p1[k] = std::exp(-a * a);
     p2[k] = std::exp(-b * b);
   }
-  const DiscreteDispersion d(cubic(1.02), sphdrp::Integrator::leapfrog, 0.03, dt, c0);
+  const DiscreteDispersion d(square_cubic(1.02), sphdrp::Integrator::leapfrog, 0.03, dt, c0);
   const auto rows = measure_phase_speed(p1, p2, dt, D, c0, d);
   ASSERT_GT(rows.size(), 50u);
   int beyond = 0;
@@ -338,7 +338,7 @@ TEST(MeasurePhaseSpeed, MarksLowWeightRowsAmbiguous) {
     p1[k] = b.pressure(t, 0.0);
     p2[k] = b.pressure(t - tau, 0.0);
   }
-  const DiscreteDispersion d(cubic(1.02), sphdrp::Integrator::leapfrog, 0.03, dt, c0);
+  const DiscreteDispersion d(square_cubic(1.02), sphdrp::Integrator::leapfrog, 0.03, dt, c0);
   const auto rows = measure_phase_speed(p1, p2, dt, D, c0, d, 1e-3);
   int ambiguous = 0, good = 0;
   for (const auto& r : rows) {

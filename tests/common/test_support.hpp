@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -29,6 +30,13 @@ namespace sphdrp::test {
 
 /// The unit vector along x (the paper's direction theta = 0).
 inline constexpr std::array<double, 3> unit_x{1.0, 0.0, 0.0};
+
+/// The largest |x| of a field (0 for an empty one).
+inline double max_abs(const std::vector<double>& field) {
+  double m = 0.0;
+  for (double x : field) m = std::max(m, std::abs(x));
+  return m;
+}
 
 /// |actual - expected| <= abs_tol + rel_tol |expected|, with a readable failure message.
 inline ::testing::AssertionResult IsNear(long double actual, long double expected, long double abs_tol,

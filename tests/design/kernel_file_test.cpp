@@ -127,11 +127,11 @@ TEST(KernelFile, LoadedKernelIsTheCubicSplineAndQDefaultsToTheDesignQ) {
 TEST(KernelFile, CorruptFilesAreRejectedWithOneLine) {
   using json = nlohmann::json;
   const json good = json::parse(to_json(m4_file()));
-  struct Case {
+  struct CorruptCase {
     std::string name, field;
     std::function<void(json&)> corrupt;
   };
-  const std::vector<Case> cases = {
+  const std::vector<CorruptCase> cases = {
       {"missing_sigma", "sigma: missing required field", [](json& j) { j.erase("sigma"); }},
       {"missing_name", "name: missing required field", [](json& j) { j.erase("name"); }},
       {"missing_q", "design.q: missing required field", [](json& j) { j["design"].erase("q"); }},
@@ -153,7 +153,7 @@ TEST(KernelFile, CorruptFilesAreRejectedWithOneLine) {
       {"short_array", "representation:", [](json& j) { j["representation"]["d2wdq2"].erase(1); }},
       {"bad_format", "format:", [](json& j) { j["format"] = "other"; }},
   };
-  for (const Case& c : cases) {
+  for (const CorruptCase& c : cases) {
     json j = good;
     c.corrupt(j);
     const std::string file = c.name + ".json";

@@ -218,20 +218,20 @@ TEST(DeviatingPoint, TinyTolerancesNearTheOrigin) {
   // group: 1 - cos x = tol, x = 2 asin(sqrt(tol/2))). k* down to ~4e-5.
   const GradientOperator op = sph("cubic", 1.0, LatticeKind::line);
   for (double tol : {1e-4, 1e-6, 1e-9}) {
-    using LD = long double;
-    auto f = [](LD x) { return x - std::sin(x); };  // fine in long double for x >= 1e-3
-    LD x = std::cbrt(6.0L * tol);
+    using Wide = long double;
+    auto f = [](Wide x) { return x - std::sin(x); };  // fine in long double for x >= 1e-3
+    Wide x = std::cbrt(6.0L * tol);
     for (int it = 0; it < 50; ++it) x -= (f(x) - tol) / (1.0L - std::cos(x));
     const DeviatingPoint a = deviating_point(op, unit_x, SymbolForm::directional, settings(Criterion::abs, tol));
     EXPECT_TRUE(IsNear(a.kstar_dx, static_cast<double>(x), 0.0, 1e-8)) << "abs tol " << tol;
-    LD y = std::sqrt(6.0L * tol);
+    Wide y = std::sqrt(6.0L * tol);
     for (int it = 0; it < 50; ++it) {
-      const LD g = 1.0L - std::sin(y) / y - tol, dg = (std::sin(y) - y * std::cos(y)) / (y * y);
+      const Wide g = 1.0L - std::sin(y) / y - tol, dg = (std::sin(y) - y * std::cos(y)) / (y * y);
       y -= g / dg;
     }
     const DeviatingPoint p = deviating_point(op, unit_x, SymbolForm::directional, settings(Criterion::phase, tol));
     EXPECT_TRUE(IsNear(p.kstar_dx, static_cast<double>(y), 0.0, 1e-6)) << "phase tol " << tol;
-    const LD z = 2.0L * std::asin(std::sqrt(static_cast<LD>(tol) / 2.0L));
+    const Wide z = 2.0L * std::asin(std::sqrt(static_cast<Wide>(tol) / 2.0L));
     const DeviatingPoint g = deviating_point(op, unit_x, SymbolForm::directional, settings(Criterion::group, tol));
     EXPECT_TRUE(IsNear(g.kstar_dx, static_cast<double>(z), 0.0, 1e-6)) << "group tol " << tol;
   }

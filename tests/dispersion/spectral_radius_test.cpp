@@ -83,17 +83,17 @@ TEST(MaxSymbolNorm, Cd4MatchesClosedForm) {
               std::sqrt(2.0) * g, 1e-12);
 }
 
-struct Case {
+struct RadiusCase {
   const char* kernel;
   double q;
   LatticeKind lattice;
   Correction correction;
 };
 
-class AgainstBruteForce : public ::testing::TestWithParam<Case> {};
+class AgainstBruteForce : public ::testing::TestWithParam<RadiusCase> {};
 
 TEST_P(AgainstBruteForce, RefinedMaximumIsBracketedByDenseScan) {
-  const Case c = GetParam();
+  const RadiusCase c = GetParam();
   const Lattice lattice(c.lattice);
   const GradientOperator op = with_correction(sph_gradient(builtin_kernel(c.kernel), c.q, lattice), c.correction);
   const auto r = symbol_norm_maximum(op, lattice);
@@ -113,16 +113,17 @@ TEST_P(AgainstBruteForce, RefinedMaximumIsBracketedByDenseScan) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, AgainstBruteForce,
-                         ::testing::Values(Case{"cubic", 1.02, LatticeKind::line, Correction::none},
-                                           Case{"quintic", 1.3, LatticeKind::line, Correction::first_moment},
-                                           Case{"cubic", 1.02, LatticeKind::square, Correction::none},
-                                           Case{"cubic", 1.7, LatticeKind::square, Correction::first_moment},
-                                           Case{"wendland_c2", 1.3, LatticeKind::square, Correction::none},
-                                           Case{"quintic", 1.1, LatticeKind::hex, Correction::none},
-                                           Case{"cubic", 1.5, LatticeKind::hex, Correction::first_moment},
-                                           Case{"cubic", 1.02, LatticeKind::cubic, Correction::none},
-                                           Case{"wendland_c2", 1.2, LatticeKind::cubic, Correction::first_moment}),
-                         [](const ::testing::TestParamInfo<Case>& p) {  // e.g. cubic_q1p02_square_none
+                         ::testing::Values(RadiusCase{"cubic", 1.02, LatticeKind::line, Correction::none},
+                                           RadiusCase{"quintic", 1.3, LatticeKind::line, Correction::first_moment},
+                                           RadiusCase{"cubic", 1.02, LatticeKind::square, Correction::none},
+                                           RadiusCase{"cubic", 1.7, LatticeKind::square, Correction::first_moment},
+                                           RadiusCase{"wendland_c2", 1.3, LatticeKind::square, Correction::none},
+                                           RadiusCase{"quintic", 1.1, LatticeKind::hex, Correction::none},
+                                           RadiusCase{"cubic", 1.5, LatticeKind::hex, Correction::first_moment},
+                                           RadiusCase{"cubic", 1.02, LatticeKind::cubic, Correction::none},
+                                           RadiusCase{"wendland_c2", 1.2, LatticeKind::cubic,
+                                                      Correction::first_moment}),
+                         [](const ::testing::TestParamInfo<RadiusCase>& p) {  // e.g. cubic_q1p02_square_none
                            std::string q = std::to_string(p.param.q);
                            q.erase(q.find_last_not_of('0') + 1);
                            std::string s = std::string(p.param.kernel) + "_q" + q + "_" +
