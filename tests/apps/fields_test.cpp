@@ -100,8 +100,9 @@ TEST(FieldTables, DuctHelpListsEveryTomlKey) {
     std::replace(name.begin(), name.end(), '-', '_');
     const auto* field = sphdrp::acoustics::duct_fields().find(name);
     ASSERT_NE(field, nullptr) << key;
-    if (field->info.type != sphdrp::FieldType::flag)
+    if (field->info.type != sphdrp::FieldType::flag) {
       EXPECT_NE(help.substr(at, 400).find("valid: "), std::string::npos) << key;
+    }
   }
   for (const char* key : {"amplitude", "bandwidth", "t0", "source", "frequency", "cycles", "correction"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
@@ -116,10 +117,12 @@ TEST(FieldTables, EachHelpLineStatesTheRangeAndTheDefault) {
       const auto at_end = help.find("  " + opt + "\n");
       ASSERT_TRUE(at != std::string::npos || at_end != std::string::npos) << t.command << " " << opt;
       const std::string line = help.substr(std::min(at, at_end), 400);
-      if (f.type != sphdrp::FieldType::flag && !f.range.empty())
+      if (f.type != sphdrp::FieldType::flag && !f.range.empty()) {
         EXPECT_NE(line.find("valid: "), std::string::npos) << t.command << " " << opt;
-      if (!f.default_note.empty() || (!f.default_value.is_null() && f.type != sphdrp::FieldType::flag))
+      }
+      if (!f.default_note.empty() || (!f.default_value.is_null() && f.type != sphdrp::FieldType::flag)) {
         EXPECT_NE(line.find("default: "), std::string::npos) << t.command << " " << opt;
+      }
     }
   }
 }

@@ -93,10 +93,10 @@ TEST(ProgressCli, DuctWritesStepsSimulatedTimeAndRates) {
 
 TEST(ProgressCli, BadInputPrintsOneLineAndNoProgress) {
   // Refused before the computation starts: only the error line, though progress is on.
-  for (const std::string args : {std::string(long_sweep) + " --tol -1", std::string(long_sweep) + " --q-max 1001",
-                                 std::string("duct --length 1.5 --height 0.06 --t-end 12e-3 --dt -1"),
-                                 std::string("kstar --kernel cubic --q 1.02 --dim 3 --all-directions --tol 0"),
-                                 std::string("plan --fmax 1000 --distance 2 --max-phase-error -1")}) {
+  for (const std::string& args : {std::string(long_sweep) + " --tol -1", std::string(long_sweep) + " --q-max 1001",
+                                  std::string("duct --length 1.5 --height 0.06 --t-end 12e-3 --dt -1"),
+                                  std::string("kstar --kernel cubic --q 1.02 --dim 3 --all-directions --tol 0"),
+                                  std::string("plan --fmax 1000 --distance 2 --max-phase-error -1")}) {
     const CliRun r = sphdrp::test::run_cli(args);
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     const std::vector<std::string> lines = stderr_lines(r.err);

@@ -400,7 +400,8 @@ SweepOutput run_sweep(const SweepRequest& req) {
   (void)resolve_lattice(req.dim, req.lattice);  // the options' own agreement, before the kernel is read
   const Kernel k = resolve_kernel(req.kernel);
   std::optional<std::string> lattice_warning;
-  SweepOutput out{k.name(), resolve_lattice(req.dim, req.lattice, k, req.kernel, &lattice_warning), req, {}, {}, 0.0};
+  SweepOutput out{
+      k.name(), resolve_lattice(req.dim, req.lattice, k, req.kernel, &lattice_warning), req, {}, {}, 0.0, nullptr, {}};
   out.design = design_json(k, req.kernel);
   if (lattice_warning) out.warnings.push_back(*lattice_warning);
   if (out.lattice.dim() == 1 && req.theta_deg != 0.0)

@@ -26,8 +26,8 @@ namespace sphdrp {
 
 /// One report of progress.
 struct ProgressTick {
-  std::string_view what;  ///< the computation: "sweep", "duct", "kstar", "plan", "design"
-  std::string_view unit;  ///< what is counted, plural: "q values", "steps", "directions", ...
+  std::string_view what{};  ///< the computation: "sweep", "duct", "kstar", "plan", "design"
+  std::string_view unit{};  ///< what is counted, plural: "q values", "steps", "directions", ...
   long long done = 0;
   long long total = 0;
   double elapsed_s = 0.0;  ///< since the computation began
@@ -36,7 +36,7 @@ struct ProgressTick {
   /// Work per counted unit (the duct: particles per step) and its name ("particle-steps"):
   /// format_progress adds the rate times work_per_unit; 0: none.
   double work_per_unit = 0.0;
-  std::string_view work_unit;
+  std::string_view work_unit{};
   /// Filled in by ThrottledProgress (with_rate): units per second (done / elapsed_s) and the
   /// seconds left at that rate; NaN while nothing is done.
   double rate = std::numeric_limits<double>::quiet_NaN();
