@@ -46,8 +46,11 @@ foreach(area design acoustics)
     target_compile_definitions(sphdrp_python PRIVATE SPHDRP_HAVE_${AREA}=1)
   endif()
 endforeach()
-# pybind11's headers are most of each binding file's compile time: parse them once.
-target_precompile_headers(sphdrp_python PRIVATE <pybind11/pybind11.h> <pybind11/numpy.h> <pybind11/stl.h>)
+# pybind11's headers are most of each binding file's compile time: parse them once (not needed
+# when a unity build compiles the module as one batch, scripts/build.sh).
+if(NOT CMAKE_UNITY_BUILD OR NOT CMAKE_UNITY_BUILD_BATCH_SIZE EQUAL 0)
+  target_precompile_headers(sphdrp_python PRIVATE <pybind11/pybind11.h> <pybind11/numpy.h> <pybind11/stl.h>)
+endif()
 # pybind11's headers trip -Wshadow and -Wconversion; they are not ours to fix.
 target_compile_options(sphdrp_python PRIVATE -Wno-shadow -Wno-conversion)
 

@@ -8,11 +8,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Every part is named ON first, so that a build/ configured by scripts/test.sh gets them back.
-# CMAKE_UNITY_BUILD: each target's sources are compiled in batches of 8 files, so that the
-# heavy headers (CLI11, pybind11, nlohmann/json, Eigen, fmt) are parsed and their inline code
-# generated once per batch instead of once per file: a clean build takes about 40 % of the CPU
-# time of a file-by-file one. For editing, a build without it (-DCMAKE_UNITY_BUILD=OFF)
-# recompiles one file instead of its batch.
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DSPHDRP_BUILD_APPS=ON \
+# CMAKE_UNITY_BUILD with CMAKE_UNITY_BUILD_BATCH_SIZE=0: each target's sources are compiled as
+# one file, so that the heavy headers (CLI11, pybind11, nlohmann/json, Eigen, fmt) are parsed and
+# their inline code generated once per target instead of once per file. A clean build takes
+# about a third of the CPU time of a file-by-file one (and 80 % of batches of 8 files). The
+# targets compile side by side, the longest (the api glue) in about a quarter of the total. For
+# editing, a build without it (-DCMAKE_UNITY_BUILD=OFF) recompiles one file instead of its target.
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=0 -DSPHDRP_BUILD_APPS=ON \
   -DSPHDRP_BUILD_PYTHON=ON -DSPHDRP_BUILD_TESTS=ON -DSPHDRP_BUILD_BENCH=ON "$@" >/dev/null
 cmake --build build -j"$(nproc)"

@@ -25,5 +25,9 @@ target_link_libraries(sphdrp PRIVATE sphdrp::design) # sphdrp design
 if(TARGET CLI11::CLI11)
   target_link_libraries(sphdrp PRIVATE CLI11::CLI11)
 endif()
-# CLI11 is a large header: precompile it once instead of in every cmd_*.cpp.
-target_precompile_headers(sphdrp PRIVATE <CLI/CLI.hpp>)
+# CLI11 is a large header: precompile it once instead of in every cmd_*.cpp. A unity build of
+# one batch (scripts/build.sh) parses it once anyway, and the precompiled header would only add
+# its own compile.
+if(NOT CMAKE_UNITY_BUILD OR NOT CMAKE_UNITY_BUILD_BATCH_SIZE EQUAL 0)
+  target_precompile_headers(sphdrp PRIVATE <CLI/CLI.hpp>)
+endif()
