@@ -1,11 +1,11 @@
-include(GoogleTest)
-
 # The C++ tests: a few GoogleTest executables, one per library (sphdrp_<area>_tests), and one
 # for the tests that run the `sphdrp` binary (sphdrp_cli_tests). Each folder's CMakeLists.txt
 # adds its *_test.cpp files, one per line, to the executable of the library they test:
 #   sphdrp_test_sources(<area> file.cpp...)
 # A handful of executables instead of one per file: the build links 6 programs rather than 37
-# and lists their tests once; ctest still runs (and names) every TEST on its own.
+# and lists their tests once. ctest runs (and names) each test suite on its own, one process per
+# suite (cmake/sphdrp_test_suites.cmake); a single TEST runs as
+#   build/tests/sphdrp_<area>_tests --gtest_filter='Suite.Name'.
 #
 # Labels: `unit` (the library's own tests) and `cli` (they run the `sphdrp` binary).
 #
@@ -72,9 +72,21 @@ function(sphdrp_test_executable name)
   else()
     target_precompile_headers(${name} REUSE_FROM ${SPHDRP_TEST_PCH_TARGET})
   endif()
-  # NO_PRETTY_VALUES: the suites name their parameters (INSTANTIATE_TEST_SUITE_P name generators),
-  # so the CTest name needs no "# GetParam() = 24-byte object <...>" dump appended.
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES LABELS ${ARG_LABEL})
+  # One CTest test per test suite (cmake/sphdrp_test_suites.cmake says why), listed after the
+  # link; until the first build, a placeholder test says the executable is not built.
+  set(suites_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_suites.cmake")
+  add_custom_command(
+    TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -D "EXE=$<TARGET_FILE:${name}>" -D "OUT=${suites_file}" -D "LABEL=${ARG_LABEL}"
+            -D "WORKDIR=${CMAKE_CURRENT_BINARY_DIR}" -D "COSTS=${CMAKE_CURRENT_SOURCE_DIR}/suite_costs.txt"
+            -P "${PROJECT_SOURCE_DIR}/cmake/sphdrp_test_suites.cmake"
+    BYPRODUCTS "${suites_file}"
+    VERBATIM)
+  set(include_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_include.cmake")
+  file(WRITE "${include_file}"
+       "if(EXISTS [==[${suites_file}]==])\n  include([==[${suites_file}]==])\nelse()\n"
+       "  add_test([==[${name}_NOT_BUILT]==] [==[${name}_NOT_BUILT]==])\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${include_file}")
 endfunction()
 
 # sphdrp_test_sources(<area> files...): adds test files (relative to the calling folder) to
