@@ -8,8 +8,10 @@
 // A blow-up (non-finite field or max |p| > --blowup-factor x A) stops the run: the record so far
 // is written with "complete": false in summary.json, one line on stderr, exit status 3.
 // SIGINT or SIGTERM stops it at the next step: the record so far is written ("complete": false,
-// "stopped_reason": "SIGTERM"), one line on stderr, and the process ends by the signal (a
-// shell reports 130 / 143).
+// "stopped_reason": "SIGTERM"), with --checkpoint-every N first checkpoint.bin (also written
+// every N steps), one line on stderr, and the process ends by the signal (a shell reports
+// 130 / 143). `sphdrp duct --resume DIR [--quiet] [--checkpoint-every N]` continues such a run
+// to the files an uninterrupted run writes (api/duct.hpp).
 
 #include <fmt/format.h>
 
@@ -32,7 +34,7 @@ namespace api = sphdrp::api;
 
 void run(const sphdrp::cli::FieldOptions& fields) {
   const ac::DuctConfig c = ac::resolve_config(fields.given());
-  api::check_output_directory(c.out, c.overwrite);  // refused before any other line
+  api::check_duct_outputs(c);                       // refused before any other line (--out, or --resume's checkpoint)
   sphdrp::cli::print_warnings("duct", c.warnings);  // a kernel file run off its design (also in summary.json)
   api::DuctProgress progress;
   if (!c.quiet) {
@@ -48,12 +50,16 @@ void run(const sphdrp::cli::FieldOptions& fields) {
   const api::DuctRun r = api::run_duct(c, progress, api::DuctFiles::write, sphdrp::cli::command_line());
   if (const int sig = sphdrp::cli::StopOnSignal::received(); sig != 0) {
     sphdrp::cli::end_progress_line();
-    const std::string what = r.interrupted ? fmt::format(
-                                                 "stopped by {} after {} of {} steps; incomplete outputs (summary.json "
-                                                 "\"complete\": false) in {}",
-                                                 sphdrp::cli::signal_name(sig), r.steps, r.steps_planned, c.out)
-                                           : fmt::format("{} received after the run ended; its outputs are in {}",
-                                                         sphdrp::cli::signal_name(sig), c.out);
+    const bool resumable = r.interrupted && (c.checkpoint_every || c.resume);
+    const std::string what =
+        r.interrupted
+            ? fmt::format(
+                  "stopped by {} after {} of {} steps; incomplete outputs (summary.json \"complete\": false) in "
+                  "{}{}",
+                  sphdrp::cli::signal_name(sig), r.steps, r.steps_planned, c.out,
+                  resumable ? fmt::format("; `sphdrp duct --resume {}` continues it", c.out) : "")
+            : fmt::format("{} received after the run ended; its outputs are in {}", sphdrp::cli::signal_name(sig),
+                          c.out);
     std::fputs(fmt::format("sphdrp duct: {}\n", what).c_str(), stderr);
     sphdrp::cli::exit_by_signal(sig);
   }

@@ -243,10 +243,12 @@ const std::map<std::string, Command>& commands() {
                       }});
     m.emplace("duct", Command{acoustics::duct_fields().infos(), [](const Given& given) -> py::object {
                                 acoustics::DuctConfig c = acoustics::resolve_config(given);
-                                // Files only with `out` (streamed into it as the run goes).
-                                const api::DuctFiles files =
-                                    is_given(given, "out") ? api::DuctFiles::write : api::DuctFiles::memory;
-                                if (files == api::DuctFiles::write) api::check_output_directory(c.out, c.overwrite);
+                                // Files only with `out` (streamed into it as the run goes) or `resume`
+                                // (which continues the run in its directory).
+                                const api::DuctFiles files = is_given(given, "out") || is_given(given, "resume")
+                                                                 ? api::DuctFiles::write
+                                                                 : api::DuctFiles::memory;
+                                if (files == api::DuctFiles::write) api::check_duct_outputs(c);
                                 warn(c.warnings);  // before the run (also in summary.json)
                                 PendingSignal pending;
                                 api::DuctProgress progress;

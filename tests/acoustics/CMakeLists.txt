@@ -15,6 +15,7 @@ sphdrp_test_sources(acoustics
   pml_extremes_test.cpp
   designed_kernel_test.cpp
   source_test.cpp
+  duct_checkpoint_test.cpp
 )
 # `sphdrp duct` as a subprocess: outputs, and the one-line errors that leave no output; streamed
 # outputs, --overwrite and SIGINT/SIGTERM (duct_stream_test.cpp, also api::run_duct in-process);
@@ -24,5 +25,6 @@ if(TARGET sphdrp_cli_tests)
     duct_cli_test.cpp
     duct_stream_test.cpp
     duct_record_test.cpp
+    duct_resume_cli_test.cpp
   )
 endif()

@@ -9,6 +9,7 @@ add_library(sphdrp_acoustics
   duct_state.cpp
   duct_stepper.cpp
   duct_solver.cpp
+  duct_checkpoint.cpp
   prediction.cpp
   duct_report.cpp
 )

@@ -152,6 +152,9 @@ void validate(const DuctConfig& c) {
     throw invalid_input("pml_order", fmt::format("{} is outside 1..8", c.pml_order));
   if (c.vtk_every < 0 || c.vtk_every > 1000000000)
     throw invalid_input("vtk_every", fmt::format("{} is outside 0..1000000000", c.vtk_every));
+  if (c.checkpoint_every && (*c.checkpoint_every < 1 || *c.checkpoint_every > 1000000000))
+    throw invalid_input("checkpoint_every", fmt::format("{} is outside 1..1000000000", *c.checkpoint_every));
+  if (c.resume && c.resume->empty()) throw invalid_input("resume", "the run's directory must not be empty");
   if (c.threads > 1024) throw invalid_input("threads", fmt::format("{} is outside 0..1024", c.threads));
   if (c.precision == Precision::single_precision && c.op != OperatorKind::assembled)
     throw invalid_input("precision", "single needs `operator` assembled (the naive baseline is double only)");
@@ -308,6 +311,22 @@ const FieldTable<DuctConfig>& duct_fields() {
     add(
         {.name = "quiet", .help = "no progress on stderr", .range = "a flag"},
         [](auto& c) -> auto& { return c.quiet; });
+    add(
+        {.name = "checkpoint_every",
+         .help = "write checkpoint.bin into `out` atomically every N steps and when stopped by SIGINT/SIGTERM, "
+                 "so that `resume` can continue the run (removed when the run completes)",
+         .range = "an integer in 1..1000000000",
+         .default_note = "no checkpoint; with `resume` the checkpointed run's N"},
+        [](auto& c) -> auto& { return c.checkpoint_every; });
+    // Not a TOML key (like `config`): which run to continue is said where it is continued.
+    t.fields.push_back(bind<C>(
+        {.name = "resume",
+         .help = "continue the run in this directory from its checkpoint.bin (`checkpoint_every`) with its "
+                 "run.toml's options, to the probe records an uninterrupted run writes; only `quiet` and "
+                 "`checkpoint_every` may be given with it",
+         .range = "the directory of a run stopped after a checkpoint",
+         .default_note = "none"},
+        [](auto& c) -> auto& { return c.resume; }));
     add(
         {.name = "allow_unstable", .help = "run even above the stability limit", .range = "a flag"},
         [](auto& c) -> auto& { return c.allow_unstable; });
@@ -560,6 +579,30 @@ void apply_kernel_design(DuctConfig& c, const std::vector<std::string>& given) {
 }
 
 DuctConfig resolve_config(const Given& given) {
+  for (const auto& [name, value] : given) {
+    if (name != "resume") continue;
+    // The run's own options, from its record; only how loudly and how often to checkpoint here.
+    const std::string dir = detail::to_text(value, {.name = "resume"});
+    if (dir.empty()) throw invalid_input("resume", "the run's directory must not be empty");
+    for (const auto& g : given)
+      if (g.first != "resume" && g.first != "quiet" && g.first != "checkpoint_every")
+        throw invalid_input("resume", fmt::format("takes no other option but `quiet` and `checkpoint_every` (the "
+                                                  "run's options are its run.toml's); `{}` was given",
+                                                  g.first));
+    const std::filesystem::path record = std::filesystem::path(dir) / run_record_name;
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+      throw invalid_input("resume", fmt::format("'{}' is not a directory", dir));
+    if (!std::filesystem::is_regular_file(record, ec))
+      throw invalid_input(
+          "resume", fmt::format("'{}' holds no {}: not the directory of a `sphdrp duct` run", dir, run_record_name));
+    Given inner = {{"config", record.string()}, {"out", dir}};
+    for (const auto& g : given)
+      if (g.first != "resume") inner.push_back(g);
+    DuctConfig c = resolve_config(inner);
+    c.resume = dir;
+    return c;
+  }
   DuctConfig c;  // defaults, then the config file, then the values given, then the kernel file's design
   std::vector<std::string> set;
   for (const auto& [name, value] : given)
@@ -581,7 +624,9 @@ DuctConfig resolve_config(const Given& given) {
   return c;
 }
 
-bool describes_the_run(const FieldInfo& f) { return f.toml && f.name != "out" && f.name != "quiet"; }
+bool describes_the_run(const FieldInfo& f) {
+  return f.toml && f.name != "out" && f.name != "quiet" && f.name != "checkpoint_every";
+}
 
 FieldJson recorded_options(const DuctConfig& config, const std::optional<std::string>& kernel_path) {
   DuctConfig c = config;  // the values as used
@@ -658,8 +703,12 @@ std::string run_toml(const DuctConfig& c, const std::string& version, const std:
   for (const auto& f : duct_fields().fields) {
     if (!f.info.toml) continue;
     const std::string key = spell_parameter(f.info.name, Spelling::toml);
-    if (!describes_the_run(f.info)) {  // where and how loudly: given where the run is started
-      t += fmt::format("# {} = {}\n", key, record_line(record_toml_text(f.get(c))));
+    if (!describes_the_run(f.info)) {  // where, how loudly, how safely: given where the run is started
+      const FieldJson v = f.get(c);
+      if (v.is_null())
+        t += fmt::format("# {}: not set\n", key);
+      else
+        t += fmt::format("# {} = {}\n", key, record_line(record_toml_text(v)));
       continue;
     }
     const FieldJson& v = values.at(key);

@@ -105,6 +105,13 @@ struct DuctConfig {
   std::string out = "duct_out";                       ///< output directory
   bool overwrite = false;  ///< replace the contents of a non-empty `out` (api/output.hpp); not a TOML key
   bool quiet = false;
+  /// Write checkpoint.bin (duct_checkpoint.hpp) into `out` every N steps and when stopped by
+  /// api::DuctProgress::stop (SIGINT/SIGTERM); unset: no checkpoint. Not part of what the run
+  /// computes (a comment in run.toml, not in the fingerprint).
+  std::optional<long> checkpoint_every;
+  /// Continue the run in this directory from its checkpoint.bin with its run.toml's options
+  /// (resolve_config reads them; `out` is the directory). Not a TOML key.
+  std::optional<std::string> resume;
   bool allow_unstable = false;  ///< run even when dt exceeds the computed stability limit
   /// Blow-up bound: the run stops (incomplete) once max |p| > blowup_factor A or any field value
   /// is non-finite (checked every blowup_check_interval steps and after the last; duct_solver.hpp).
@@ -169,6 +176,8 @@ void validate(const DuctConfig& config);
 /// `kernel` given over the file's drops the file's `kernel_sha256`, unless that is given too);
 /// then the kernel file's design (apply_kernel_design); then validate(). The one path from
 /// options to a configuration (CLI and Python).
+/// With `resume` DIR: DIR/run.toml is the config file and DIR the `out`; no option but `quiet`
+/// and `checkpoint_every` may be given with it (invalid_input on "resume" naming the other).
 [[nodiscard]] DuctConfig resolve_config(const Given& given);
 
 /// A kernel file runs as designed: refused (invalid_input on "kernel") unless designed for the
@@ -203,8 +212,9 @@ inline constexpr const char* kernel_copy_name = "kernel.json";
 /// The name of a run's record in its directory.
 inline constexpr const char* run_record_name = "run.toml";
 
-/// Whether a field describes what a run computes (the TOML keys but `out` and `quiet`: where
-/// and how loudly, not what): the keys of run.toml and of summary.json's "inputs".
+/// Whether a field describes what a run computes (the TOML keys but `out`, `quiet` and
+/// `checkpoint_every`: where, how loudly and how safely, not what): the keys of run.toml and of
+/// summary.json's "inputs".
 [[nodiscard]] bool describes_the_run(const FieldInfo& field);
 
 /// Every option that describes the run (describes_the_run), as resolved: `t_end`, `t0` and

@@ -135,6 +135,15 @@ double DuctSolver::acoustic_energy() const { return fields_->acoustic_energy(); 
 double DuctSolver::mean_pressure() const { return fields_->mean_pressure(); }
 std::string DuctSolver::check_blowup() const { return fields_->check_blowup(); }
 double DuctSolver::bytes_per_step() const { return fields_->bytes_per_step(); }
+std::string DuctSolver::state_bytes() const { return fields_->state_bytes(); }
+std::size_t DuctSolver::state_size() const { return fields_->state_size(); }
+int DuctSolver::scalar_bytes() const { return fields_->scalar_bytes(); }
+
+void DuctSolver::restore(long steps, std::string_view state) {
+  if (steps < 0) throw std::invalid_argument(fmt::format("restore: {} steps", steps));
+  fields_->set_state_bytes(state);
+  steps_ = steps;
+}
 
 double DuctSolver::leapfrog_invariant() const {
   const std::vector<double>& p = fields_->p();
@@ -152,12 +161,15 @@ double DuctSolver::leapfrog_invariant() const {
   return 0.5 * config_.dx * config_.dx * e;
 }
 
-RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
+long planned_steps(const DuctConfig& c) {
+  return std::max(1L, static_cast<long>(std::ceil(c.effective_t_end() / c.dt - 1e-9)));
+}
+
+RunResult run(DuctSolver& solver, const RunCallbacks& cb, const DuctCheckpoint* resume) {
   using clock = std::chrono::steady_clock;
   const DuctConfig& c = solver.config();
   const DuctScene& s = solver.scene();
-  const double t_end = c.effective_t_end();
-  const long steps = std::max(1L, static_cast<long>(std::ceil(t_end / c.dt - 1e-9)));
+  const long steps = planned_steps(c);
   RunResult r;
   r.steps = steps;
   r.steps_planned = steps;
@@ -174,16 +186,82 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
   }
   const bool leapfrog = c.integrator == Integrator::leapfrog;
   const bool track_invariant = leapfrog && s.closed();
-  if (track_invariant) {
+  long first = 0;            // the step this session starts from
+  double wall_before = 0.0;  // stepping wall time of the sessions before (resume)
+  std::vector<ProbeRow> rows(r.probes.size());
+  if (resume != nullptr) {
+    const DuctCheckpoint& k = *resume;
+    const auto rows_held = static_cast<std::size_t>(std::max(0L, k.steps));
+    auto fits = [&](const std::vector<std::vector<double>>& f) {
+      if (f.size() != r.probes.size()) return false;
+      for (const auto& series : f)
+        if (series.size() != rows_held) return false;
+      return true;
+    };
+    if (k.steps < 0 || k.steps > steps || k.steps_planned != steps || k.t.size() != rows_held || !fits(k.p) ||
+        !fits(k.u) || !fits(k.v) || k.scalar_bytes != solver.scalar_bytes() || k.state.size() != solver.state_size())
+      throw std::invalid_argument(fmt::format(
+          "the checkpoint (step {} of {}, {} probes, {}-byte scalars, {} state bytes) does not fit this run ({} "
+          "steps, {} probes, {}-byte scalars, {} state bytes)",
+          k.steps, k.steps_planned, k.p.size(), k.scalar_bytes, k.state.size(), steps, r.probes.size(),
+          solver.scalar_bytes(), solver.state_size()));
+    solver.restore(k.steps, k.state);
+    first = k.steps;
+    wall_before = k.wall_s;
+    r.resumed_from = k.steps;
+    r.t = k.t;
+    for (std::size_t i = 0; i < r.probes.size(); ++i) {
+      r.probes[i].p.assign(k.p[i].begin(), k.p[i].end());
+      r.probes[i].u.assign(k.u[i].begin(), k.u[i].end());
+      r.probes[i].v.assign(k.v[i].begin(), k.v[i].end());
+    }
+    r.invariant_begin = k.invariant_begin;
+    r.mean_pressure_begin = k.mean_pressure_begin;
+    if (cb.record) {
+      // The rows held, as they were handed out when taken: the leapfrog's u(t_n) is the mean of
+      // u^{n-1/2} and u^{n+1/2}, the next row's recorded value (the solver's for the last row).
+      for (long n = 0; n < first; ++n) {
+        const auto un = static_cast<std::size_t>(n);
+        for (std::size_t i = 0; i < r.probes.size(); ++i) {
+          const ProbeSeries& ps = r.probes[i];
+          const double u_next = n + 1 < first ? ps.u[un + 1] : solver.u_at(ps.index);
+          const double v_next = n + 1 < first ? ps.v[un + 1] : solver.v_at(ps.index);
+          rows[i].p = ps.p[un];
+          rows[i].u = leapfrog ? 0.5 * (ps.u[un] + u_next) : ps.u[un];
+          rows[i].v = leapfrog ? 0.5 * (ps.v[un] + v_next) : ps.v[un];
+        }
+        cb.record(n, r.t[un], rows);
+      }
+    }
+  } else if (track_invariant) {
     r.invariant_begin = solver.leapfrog_invariant();
     r.mean_pressure_begin = solver.mean_pressure();
   }
   const auto start = clock::now();
+  auto wall = [&] { return wall_before + std::chrono::duration<double>(clock::now() - start).count(); };
+  auto checkpoint = [&] {
+    DuctCheckpoint k;
+    k.steps = solver.steps();
+    k.steps_planned = steps;
+    k.scalar_bytes = solver.scalar_bytes();
+    k.state = solver.state_bytes();
+    k.t = r.t;
+    for (const auto& ps : r.probes) {
+      k.p.push_back(ps.p);
+      k.u.push_back(ps.u);
+      k.v.push_back(ps.v);
+    }
+    k.invariant_begin = r.invariant_begin;
+    k.mean_pressure_begin = r.mean_pressure_begin;
+    k.wall_s = wall();
+    cb.checkpoint(k);
+  };
+  const bool checkpointing = cb.checkpoint && cb.checkpoint_every > 0;
   const long report_every = std::max(1L, steps / 200);  // every 0.5 %: a terminal's line moves
-  std::vector<ProbeRow> rows(r.probes.size());
-  for (long n = 0; n < steps; ++n) {
+  for (long n = first; n < steps; ++n) {
     if (cb.stop) {
       if (std::string why = cb.stop(); !why.empty()) {
+        if (checkpointing) checkpoint();  // the stopped run resumes where it stopped
         r.complete = false;
         r.interrupted = true;
         r.steps = n;
@@ -191,6 +269,7 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
         break;
       }
     }
+    if (checkpointing && n > first && n % cb.checkpoint_every == 0) checkpoint();
     r.t.push_back(solver.time());
     for (auto& ps : r.probes) {
       ps.p.push_back(solver.p_at(ps.index));
@@ -221,10 +300,9 @@ RunResult run(DuctSolver& solver, const RunCallbacks& cb) {
         break;
       }
     }
-    if (cb.progress && ((n + 1) % report_every == 0 || n + 1 == steps))
-      cb.progress(n + 1, steps, std::chrono::duration<double>(clock::now() - start).count());
+    if (cb.progress && ((n + 1) % report_every == 0 || n + 1 == steps)) cb.progress(n + 1, steps, wall());
   }
-  r.wall_s = std::chrono::duration<double>(clock::now() - start).count();
+  r.wall_s = wall();
   if (track_invariant) {
     r.invariant_end = solver.leapfrog_invariant();
     r.mean_pressure_end = solver.mean_pressure();

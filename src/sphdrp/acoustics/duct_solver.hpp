@@ -38,6 +38,8 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "sphdrp/acoustics/duct_config.hpp"
@@ -151,6 +153,18 @@ class DuctSolver {
   /// stepping's scalar type.
   [[nodiscard]] double bytes_per_step() const;
 
+  /// The state the time stepping carries between steps, bit for bit in the stepping's scalar
+  /// type: p, u, v on every particle, then the PML's split pressure p_y (for the leapfrog u and
+  /// v are u^{n-1/2}). With steps(), all a checkpoint needs of the solver (the RK4 stages and
+  /// the operator outputs are recomputed every step; the scene and the operator are rebuilt from
+  /// the configuration).
+  [[nodiscard]] std::string state_bytes() const;
+  [[nodiscard]] std::size_t state_size() const;  ///< bytes of state_bytes()
+  [[nodiscard]] int scalar_bytes() const;        ///< 8 (double) or 4 (single precision)
+  /// Restores a state_bytes() taken after `steps` steps: the next step() continues that run
+  /// exactly. Throws std::length_error for another size, std::invalid_argument for steps < 0.
+  void restore(long steps, std::string_view state);
+
  private:
   DuctConfig config_;
   Kernel kernel_;
@@ -189,13 +203,39 @@ struct RunResult {
   double invariant_end = std::numeric_limits<double>::quiet_NaN();
   double mean_pressure_begin = std::numeric_limits<double>::quiet_NaN();
   double mean_pressure_end = std::numeric_limits<double>::quiet_NaN();
-  double setup_s = 0.0;  ///< scene and operator assembly
+  double setup_s = 0.0;    ///< scene and operator assembly
+  long resumed_from = -1;  ///< the checkpoint's step when the run was resumed (run(..., resume)), else -1
 };
 
 /// One probe's values at one recorded time (u, v at t_n: for the leapfrog the mean of u^{n-1/2}
 /// and u^{n+1/2}, as in ProbeSeries).
 struct ProbeRow {
   double p = 0.0, u = 0.0, v = 0.0;
+};
+
+/// A run between two steps, everything run() needs to continue it so that its record is the
+/// one an uninterrupted run makes, bit for bit (duct_checkpoint.hpp writes and reads it):
+/// the solver's state (DuctSolver::state_bytes) after `steps` steps and run()'s record of the
+/// steps before (rows 0 .. steps - 1; the leapfrog's u, v as recorded, u^{n-1/2}, averaged
+/// only when the run ends). The members below `wall_s` are the front end's (api::run_duct):
+/// run() leaves them empty and ignores them.
+struct DuctCheckpoint {
+  long steps = 0;          ///< steps taken (= the solver's steps(), = rows recorded)
+  long steps_planned = 0;  ///< the run's ceil(t_end / dt)
+  int scalar_bytes = 8;    ///< of `state`: 8 double, 4 single precision
+  std::string state;       ///< DuctSolver::state_bytes()
+  std::vector<double> t;   ///< t_n, n < steps
+  /// Per probe (in the order of RunResult::probes) the recorded p, u, v, one value per row.
+  std::vector<std::vector<double>> p, u, v;
+  double invariant_begin = std::numeric_limits<double>::quiet_NaN();      ///< RunResult's
+  double mean_pressure_begin = std::numeric_limits<double>::quiet_NaN();  ///< RunResult's
+  double wall_s = 0.0;  ///< stepping wall time so far (over every session of the run)
+  // The front end's:
+  std::string fingerprint;                                ///< config_fingerprint() of the run's configuration
+  std::string version;                                    ///< of the sphdrp that wrote it
+  long checkpoint_every = 0;                              ///< the interval the run was checkpointed at
+  std::string command_line;                               ///< the run's first command line (run.toml, summary.json)
+  std::vector<std::pair<double, std::string>> snapshots;  ///< (time, file) taken before `steps`
 };
 
 struct RunCallbacks {
@@ -210,13 +250,29 @@ struct RunCallbacks {
   /// Asked before every step; a non-empty answer ("SIGTERM") stops the run there: the record
   /// so far is kept, complete = false, interrupted = true, stopped_reason = the answer.
   std::function<std::string()> stop;
+  /// With checkpoint_every = N > 0: called before step n (the solver after n steps, the record
+  /// of rows 0 .. n - 1) for every n = N, 2N, ... past the step the run started from, and before
+  /// the step where `stop` stops the run (so a stopped run can always be resumed where it
+  /// stopped). Not after a blow-up (the state is not worth continuing) nor at the end.
+  std::function<void(const DuctCheckpoint&)> checkpoint;
+  long checkpoint_every = 0;
 };
+
+/// The steps run() takes for a configuration: ceil(t_end / dt), at least 1.
+[[nodiscard]] long planned_steps(const DuctConfig& config);
 
 /// Runs the solver to config.effective_t_end(), recording every probe at every step, or until
 /// a blow-up is detected or callbacks.stop asks (then complete = false and the record ends at
 /// the stop).
 /// The leapfrog's u at t_n is the mean of u^{n-1/2} and u^{n+1/2}.
-[[nodiscard]] RunResult run(DuctSolver& solver, const RunCallbacks& callbacks = {});
+/// With `resume` (a DuctCheckpoint of a run of the same configuration) the solver is restored
+/// from it and the run continues at its step: callbacks.record is first called for the rows
+/// the checkpoint holds (so that a streamed file can be rewritten from them), then as usual;
+/// the result is the uninterrupted run's, bit for bit (wall_s aside). A checkpoint that does
+/// not fit the solver (particles, probes, planned steps, record length) throws
+/// std::invalid_argument.
+[[nodiscard]] RunResult run(DuctSolver& solver, const RunCallbacks& callbacks = {},
+                            const DuctCheckpoint* resume = nullptr);
 
 /// The outlet's reflection measured against a reference run: the same scene and probes in a
 /// duct long enough (rigid end, no PML) that nothing returns to any probe before t_end.

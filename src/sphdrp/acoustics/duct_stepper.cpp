@@ -1,9 +1,12 @@
 #include "sphdrp/acoustics/duct_stepper.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
 #include <thread>
 
 #include "sphdrp/acoustics/duct_state.hpp"
@@ -43,6 +46,25 @@ class StepperBase : public FieldStepper {
   [[nodiscard]] double acoustic_energy() const override { return state_.acoustic_energy(); }
   [[nodiscard]] double mean_pressure() const override { return state_.mean_pressure(); }
   [[nodiscard]] std::string check_blowup() const override { return state_.check_blowup(); }
+  [[nodiscard]] std::size_t state_size() const override { return (3 * state_.p.size() + state_.py.size()) * sizeof(T); }
+  [[nodiscard]] int scalar_bytes() const override { return static_cast<int>(sizeof(T)); }
+  [[nodiscard]] std::string state_bytes() const override {
+    std::string out;
+    out.reserve(state_size());
+    for (const auto* f : {&state_.p, &state_.u, &state_.v, &state_.py})
+      out.append(reinterpret_cast<const char*>(f->data()), f->size() * sizeof(T));
+    return out;
+  }
+  void set_state_bytes(std::string_view bytes) override {
+    if (bytes.size() != state_size())
+      throw std::length_error(fmt::format("set_state_bytes: {} bytes, expected {}", bytes.size(), state_size()));
+    const char* src = bytes.data();
+    for (auto* f : {&state_.p, &state_.u, &state_.v, &state_.py}) {
+      std::memcpy(f->data(), src, f->size() * sizeof(T));
+      src += f->size() * sizeof(T);
+    }
+    state_.touch();
+  }
 
  protected:
   DuctConfig cfg_;

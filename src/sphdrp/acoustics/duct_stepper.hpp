@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sphdrp/acoustics/duct_config.hpp"
@@ -34,6 +35,14 @@ class FieldStepper {
   [[nodiscard]] virtual std::string check_blowup() const = 0;
   /// Bytes the operator and the state updates move per step, in the stepping's scalar type.
   [[nodiscard]] virtual double bytes_per_step() const = 0;
+  /// The whole state the stepping carries from one step to the next, as the bytes of the
+  /// scalar type (p, u, v on every particle, then the PML's p_y): a checkpoint. Nothing else
+  /// survives a step (RK4's stages and the operator outputs are recomputed from these).
+  [[nodiscard]] virtual std::string state_bytes() const = 0;
+  /// Restores state_bytes(); throws std::length_error for a size other than state_size().
+  virtual void set_state_bytes(std::string_view bytes) = 0;
+  [[nodiscard]] virtual std::size_t state_size() const = 0;
+  [[nodiscard]] virtual int scalar_bytes() const = 0;
 };
 
 /// The configuration's integrator on fields of type T, at rest with the inflow zone imposed.

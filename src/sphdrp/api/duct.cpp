@@ -2,16 +2,21 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iterator>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "sphdrp/acoustics/duct_checkpoint.hpp"
 #include "sphdrp/acoustics/duct_report.hpp"
 #include "sphdrp/acoustics/duct_solver.hpp"
 #include "sphdrp/api/document.hpp"
@@ -29,7 +34,10 @@ namespace {
 /// write per row and step cost 15 % of the default duct's step time.
 class StreamedFiles {
  public:
-  StreamedFiles(const ac::DuctSolver& solver, const fs::path& dir) : dir_(dir), pulse_(solver.pulse()) {
+  /// `snapshots`: those a resumed run took before its checkpoint (their files are in `dir`).
+  StreamedFiles(const ac::DuctSolver& solver, const fs::path& dir,
+                std::vector<std::pair<double, std::string>> snapshots = {})
+      : dir_(dir), pulse_(solver.pulse()), snapshots_(std::move(snapshots)) {
     const ac::DuctScene& s = solver.scene();
     closed_ = s.closed();
     for (const auto& pr : solver.config().effective_probes()) {
@@ -97,23 +105,77 @@ class StreamedFiles {
   std::vector<std::pair<double, std::string>> snapshots_;  ///< (time, name): a few bytes each
 };
 
+/// The whole file (a checkpoint: its size was checked against its header already).
+std::string read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw invalid_input("resume", fmt::format("cannot read '{}'", path.string()));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Makes a stopped run's directory ready to continue from checkpoint `k`: removes what the run
+/// writes when it ends (summary.json, the dispersion file, the complete or partial probe files:
+/// rewritten from the checkpoint) and the snapshots taken after the checkpoint, and any
+/// temporary a killed write left (".NAME.tmp-XXXXXX", api/output.cpp).
+void prepare_resume(const fs::path& dir, const ac::DuctCheckpoint& k, std::size_t probes) {
+  std::error_code ec;
+  auto remove = [&](const fs::path& p) {
+    if (!fs::remove(p, ec) && ec)
+      throw invalid_input("out", fmt::format("cannot remove '{}': {}", p.string(), ec.message()));
+  };
+  remove(dir / "summary.json");
+  remove(dir / "dispersion_measured.csv");
+  remove(dir / "duct.pvd");  // rewritten with the next snapshot, or at the end
+  for (std::size_t i = 0; i < probes; ++i) remove(dir / fmt::format("probe_{}.csv", i));
+  std::vector<fs::path> stale;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const bool snapshot = name.starts_with("snapshot_") && name.ends_with(".vtu");
+    const bool kept =
+        std::any_of(k.snapshots.begin(), k.snapshots.end(), [&](const auto& s) { return s.second == name; });
+    if ((snapshot && !kept) || (name.starts_with(".") && name.find(".tmp-") != std::string::npos))
+      stale.push_back(e.path());
+  }
+  if (ec) throw invalid_input("out", fmt::format("cannot list '{}': {}", dir.string(), ec.message()));
+  for (const auto& p : stale) remove(p);
+}
+
 }  // namespace
+
+void check_duct_outputs(const ac::DuctConfig& c) {
+  if (c.resume)
+    (void)ac::check_checkpoint_file(fs::path(*c.resume) / ac::checkpoint_name, c);
+  else
+    check_output_directory(c.out, c.overwrite);
+}
 
 DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFiles files,
                  const std::string& command_line) {
   const bool write = files == DuctFiles::write;
-  if (write) check_output_directory(c.out, c.overwrite);  // before anything runs: nothing touched
+  if (!write && c.resume)
+    throw invalid_input("resume", "needs the files of the run's directory (give it as `resume`, which writes there)");
+  if (!write && c.checkpoint_every)
+    throw invalid_input("checkpoint_every", "needs `out` (checkpoint.bin is written into it)");
+  if (write) check_duct_outputs(c);  // before anything runs: nothing touched
+  const bool resuming = write && c.resume.has_value();
+  const fs::path dir(c.out);
   // The record: a kernel file's bytes are read now (--overwrite may empty the directory holding
   // it) and must still be the ones resolve_config hashed.
   std::optional<std::string> kernel_bytes, kernel_path;
   if (write && c.design) {
-    kernel_bytes = ac::kernel_file_bytes(c);
+    if (!resuming) kernel_bytes = ac::kernel_file_bytes(c);  // a resumed run's copy is in place
     kernel_path = ac::kernel_copy_name;
   }
   DuctRun out;
-  out.run_toml = ac::run_toml(c, version(), command_line, kernel_path);
-  const FieldJson record = {
+  FieldJson record = {
       {"version", version()}, {"command_line", command_line}, {"resolved", ac::recorded_options(c, kernel_path)}};
+  std::optional<ac::DuctCheckpoint> checkpoint;  // the one resumed from
+  if (resuming) {
+    out.run_toml = read_bytes(dir / ac::run_record_name);
+  } else {
+    out.run_toml = ac::run_toml(c, version(), command_line, kernel_path);
+  }
   auto say = [&](const std::string& line) {
     if (progress.say) progress.say(line);
   };
@@ -126,6 +188,32 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFile
   const auto t_setup = std::chrono::steady_clock::now();
   ac::DuctSolver solver(c);
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
+  if (resuming) {  // read and check it all before anything in the directory changes
+    const fs::path path = dir / ac::checkpoint_name;
+    checkpoint = ac::decode_checkpoint(read_bytes(path), path.string());
+    if (checkpoint->fingerprint != ac::config_fingerprint(c))  // checked before; the file may have changed
+      throw invalid_input("resume", fmt::format("'{}' was written for another configuration", path.string()));
+    if (checkpoint->version != version())
+      throw invalid_input("resume", fmt::format("'{}' was written by sphdrp {}, this is {}: the resumed record "
+                                                "would not be the uninterrupted one's",
+                                                path.string(), checkpoint->version, version()));
+    if (checkpoint->state.size() != solver.state_size() ||
+        checkpoint->p.size() != solver.config().effective_probes().size() ||
+        checkpoint->steps_planned != ac::planned_steps(c) || checkpoint->steps > checkpoint->steps_planned)
+      throw invalid_input("resume", fmt::format("'{}' does not fit the run (its {} state bytes, {} probes, {} steps "
+                                                "planned; the run's {}, {}, {})",
+                                                path.string(), checkpoint->state.size(), checkpoint->p.size(),
+                                                checkpoint->steps_planned, solver.state_size(),
+                                                solver.config().effective_probes().size(), ac::planned_steps(c)));
+    record["command_line"] = checkpoint->command_line;
+    record["resumed_from_step"] = checkpoint->steps;
+    record["resume_command_line"] = command_line;
+    say(fmt::format("duct: resuming {} at step {} of {} (checkpoint.bin)", c.out, checkpoint->steps,
+                    checkpoint->steps_planned));
+  }
+  const long checkpoint_every = c.checkpoint_every ? *c.checkpoint_every
+                                : checkpoint       ? checkpoint->checkpoint_every
+                                                   : 0;
   say(fmt::format("duct: {} particles ({} x {}), {} operator, {} precision, {} ({:.3g} s), cfl {:.4g} (limit {:.4g})",
                   solver.scene().size(), solver.scene().nx(), solver.scene().ny(), ac::to_string(c.op),
                   ac::to_string(c.precision), sphdrp::to_string(c.integrator), setup_s, solver.stability().cfl,
@@ -134,15 +222,20 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFile
   // The set-up succeeded: only now is the directory emptied (overwrite) or created.
   std::optional<StreamedFiles> stream;
   std::vector<std::string> names;  // summary.json's "files": the record, the snapshots as taken, the rest
-  if (write) {
+  if (resuming) {
+    prepare_resume(dir, *checkpoint, checkpoint->p.size());
+    if (kernel_path) names.emplace_back(ac::kernel_copy_name);
+    names.emplace_back(ac::run_record_name);
+    stream.emplace(solver, dir, checkpoint->snapshots);
+  } else if (write) {
     prepare_output_directory(c.out, c.overwrite);
     if (kernel_bytes) {
-      write_output(*kernel_bytes, (fs::path(c.out) / ac::kernel_copy_name).string());
+      write_output(*kernel_bytes, (dir / ac::kernel_copy_name).string());
       names.emplace_back(ac::kernel_copy_name);
     }
-    write_output(out.run_toml, (fs::path(c.out) / ac::run_record_name).string());
+    write_output(out.run_toml, (dir / ac::run_record_name).string());
     names.emplace_back(ac::run_record_name);
-    stream.emplace(solver, fs::path(c.out));
+    stream.emplace(solver, dir);
   }
   std::string stop_answer;  // the last non-empty answer of progress.stop
   std::function<std::string()> stop;
@@ -171,11 +264,31 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFile
       }
     };
   cb.stop = stop;
+  bool checkpointed = resuming;  // checkpoint.bin is in the directory
+  const std::string first_command_line = resuming ? checkpoint->command_line : command_line;
   if (stream) {
     cb.record = [&](long, double t, const std::vector<ac::ProbeRow>& rows) { stream->row(t, rows); };
     if (c.vtk_every > 0) cb.snapshot = [&](const ac::DuctSolver& s) { stream->snapshot(s); };
+    if (checkpoint_every > 0) {
+      cb.checkpoint_every = checkpoint_every;
+      const auto particles = static_cast<std::uint64_t>(solver.scene().size());
+      const auto pml = static_cast<std::uint64_t>(solver.scene().size() - solver.scene().first_pml());
+      cb.checkpoint = [&, particles, pml](const ac::DuctCheckpoint& at) {
+        ac::DuctCheckpoint k = at;
+        k.fingerprint = ac::config_fingerprint(c);
+        k.version = version();
+        k.checkpoint_every = checkpoint_every;
+        k.command_line = first_command_line;
+        k.snapshots = stream->snapshots();
+        stream->flush();  // the rows it holds are on disk too
+        write_output(ac::encode_checkpoint(k, particles, pml), (dir / ac::checkpoint_name).string(),
+                     /*durable=*/true);
+        checkpointed = true;
+      };
+    }
   }
-  ac::RunResult result = ac::run(solver, cb);
+  ac::RunResult result = ac::run(solver, cb, checkpoint ? &*checkpoint : nullptr);
+  checkpoint.reset();  // its record is in `result` now
   result.setup_s = setup_s;
   ac::DuctAnalysis analysis = ac::analyse(solver, result);
   if (c.pml_reference && !result.interrupted) {
@@ -206,11 +319,17 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFile
     out.snapshots = static_cast<long>(stream->snapshots().size());
   }
   for (const auto& fl : finals) names.push_back(fl.first);
+  // A stopped run keeps its checkpoint (listed); a complete one has no use for it.
+  if (checkpointed && !result.complete) names.emplace_back(ac::checkpoint_name);
   out.summary_json = ac::summary_json(solver, result, analysis, names, record);
   if (stream) {
     stream->close();
     for (const auto& [name, text] : finals) write_output(text, (fs::path(c.out) / name).string());
     write_output(out.summary_json, (fs::path(c.out) / "summary.json").string());  // last
+    if (checkpointed && result.complete) {  // only now: a run killed before this can still resume
+      std::error_code ec;
+      fs::remove(dir / ac::checkpoint_name, ec);
+    }
     out.files = names;
     out.files.emplace_back("summary.json");
   }

@@ -60,11 +60,30 @@ struct DuctRun {
   std::vector<std::string> report;  ///< the closing lines (per-probe errors, rate), when complete
 };
 
+/// Refuses, before anything runs or is written, outputs run_duct(config, ..., DuctFiles::write)
+/// could not write (invalid_input): a fresh run's `out` by check_output_directory; a resumed run
+/// (config.resume) a DIR/checkpoint.bin that is missing, not a regular file, truncated, of
+/// another format, or written for another configuration (acoustics::check_checkpoint_file).
+void check_duct_outputs(const acoustics::DuctConfig& config);
+
 /// Runs the configured duct and writes (or keeps) its files. With DuctFiles::write the output
 /// directory is checked first, before the solver is set up (check_output_directory(out,
 /// overwrite): a non-empty one is refused unless config.overwrite), and prepared (old contents
 /// removed with overwrite) only once the solver is built, so bad input touches nothing.
 /// `command_line` is recorded in run.toml and summary.json ("command_line"), with version().
+///
+/// Checkpoints (config.checkpoint_every = N): checkpoint.bin (acoustics/duct_checkpoint.hpp) is
+/// written into `out` every N steps and when progress.stop stops the run, before summary.json,
+/// each time atomically (a temporary file in `out`, fsync, rename, fsync of `out`); it is
+/// listed in summary.json's "files" of a stopped run and removed when the run completes.
+/// Resume (config.resume, from resolve_config): the checkpoint is read and checked (the header
+/// before the solver is built, the whole file before anything in `out` is touched); then the
+/// stopped run's summary.json, dispersion file, probe files and snapshots taken after the
+/// checkpoint are removed, the probe files rewritten from the checkpoint's record and the run
+/// continued, streamed as before: the files it ends with are an uninterrupted run's (probe
+/// files byte for byte); summary.json adds "resumed_from_step" and "resume_command_line" and
+/// keeps the first run's "command_line"; run.toml and kernel.json stay as they are.
+/// DuctFiles::memory refuses `checkpoint_every` and `resume` (invalid_input: they need `out`).
 [[nodiscard]] DuctRun run_duct(const acoustics::DuctConfig& config, const DuctProgress& progress = {},
                                DuctFiles files = DuctFiles::write, const std::string& command_line = "sphdrp duct");
 

@@ -37,7 +37,7 @@ void write_all(int fd, std::string_view text, const std::string& what) {
 }
 
 /// Writes text to a fresh temporary file in `dir` and returns its path.
-fs::path write_temp(const fs::path& dir, const std::string& stem, const std::string& text) {
+fs::path write_temp(const fs::path& dir, const std::string& stem, const std::string& text, bool durable = false) {
   std::string tmpl = (dir / ("." + stem + ".tmp-XXXXXX")).string();
   std::vector<char> buf(tmpl.begin(), tmpl.end());
   buf.push_back('\0');
@@ -49,6 +49,8 @@ fs::path write_temp(const fs::path& dir, const std::string& stem, const std::str
     write_all(fd, text, tmp.string());
     if (::fchmod(fd, 0644) != 0) { /* keep mkstemp's 0600 if chmod fails */
     }
+    if (durable && ::fsync(fd) != 0)
+      throw invalid_input("out", fmt::format("cannot sync '{}': {}", tmp.string(), std::strerror(errno)));
     if (::close(fd) != 0)
       throw invalid_input("out", fmt::format("cannot close '{}': {}", tmp.string(), std::strerror(errno)));
   } catch (...) {
@@ -115,7 +117,7 @@ void check_output_file(const std::string& path) {
     throw invalid_input("out", fmt::format("'{}' is {}, not a regular file; it is not replaced", path, kind_of(st)));
 }
 
-void write_output(const std::string& text, const std::string& path) {
+void write_output(const std::string& text, const std::string& path, bool durable) {
   if (path.empty()) {
     errno = 0;
     const std::size_t n = std::fwrite(text.data(), 1, text.size(), stdout);
@@ -128,12 +130,19 @@ void write_output(const std::string& text, const std::string& path) {
   const fs::path target(path);
   const fs::path dir = parent_dir(target);
   std::error_code ec;
-  const fs::path tmp = write_temp(dir, target.filename().string(), text);
+  const fs::path tmp = write_temp(dir, target.filename().string(), text, durable);
   fs::rename(tmp, target, ec);
   if (ec) {
     std::error_code ec2;
     fs::remove(tmp, ec2);
     throw invalid_input("out", fmt::format("cannot rename into '{}': {}", path, ec.message()));
+  }
+  if (durable) {  // the rename itself on disk
+    const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+      (void)::fsync(dfd);
+      ::close(dfd);
+    }
   }
 }
 

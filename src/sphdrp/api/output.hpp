@@ -25,7 +25,9 @@ namespace sphdrp::api {
 /// to standard output when path is empty. An existing target that is not a regular file (a
 /// directory, a FIFO, a device, a socket, or a symbolic link to one) is refused, not replaced.
 /// A write error (a full disk, a closed pipe) throws sphdrp::invalid_input on parameter "out".
-void write_output(const std::string& text, const std::string& path);
+/// `durable`: the temporary is fsync'ed before the rename and the directory after it, so the
+/// file survives a crash of the machine whole (checkpoints).
+void write_output(const std::string& text, const std::string& path, bool durable = false);
 
 /// Refuses, before anything runs, a file path write_output() would refuse (invalid_input on
 /// "out"): its directory missing, an existing directory, FIFO, device or socket (or a link to
