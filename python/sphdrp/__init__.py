@@ -199,7 +199,9 @@ duct = _define(
     "``sphdrp duct``: the 2D duct of Section 5 (Figure 6), compared with the exact pulse and with the "
     "dispersion analysis's prediction. The files are written into ``out`` only when ``out`` is given, "
     "as the run goes (a non-empty ``out`` is refused unless ``overwrite``); Ctrl-C stops the run at "
-    "the next step, writes the record so far (``complete``: false) and raises KeyboardInterrupt.",
+    "the next step, writes the record so far (``complete``: false) and raises KeyboardInterrupt. "
+    "With ``checkpoint_every`` (and ``out``) the run is checkpointed into ``out``; ``resume=DIR`` "
+    "continues a stopped run in DIR to the records an uninterrupted run writes.",
     "dict\n    ``summary`` (summary.json as a dict), ``probes`` (NumPy columns t, p, p_exact, "
     "p_predicted, u, v per probe), ``dispersion`` (dispersion_measured.csv's columns, or None), "
     "``run_toml`` (run.toml's text: every option as resolved; with ``out`` it is written there first, "

@@ -264,3 +264,72 @@ def test_duct_writes_its_record_and_the_cli_reruns_it(sp, duct, cli, tmp_path):
     # Without out nothing is written, and the record names the same options.
     assert tomllib.loads(duct(length=1.2, height=0.18, q=1.3, integrator="rk4", probe=[(0.6, 0.09)])["run_toml"]) \
         == record
+
+
+RESUMABLE = dict(length=1.2, height=0.09, t_end=0.5, probe=[(0.3, 0.045), (0.9, 0.045)], threads=1)
+
+
+def test_duct_resume_continues_a_stopped_run_to_the_uninterrupted_record(duct, cli, tmp_path):
+    # A run stopped by SIGTERM (the command line, a real signal) with checkpoints, continued by
+    # sphdrp.duct(resume=DIR): the probe files are an uninterrupted sphdrp.duct run's, byte for byte.
+    import signal
+    import subprocess
+    import time
+    stopped = tmp_path / "stopped"
+    args = [cli, "duct", "--length", "1.2", "--height", "0.09", "--t-end", "0.5", "--probe", "0.3,0.045",
+            "--probe", "0.9,0.045", "--threads", "1", "--checkpoint-every", "4000", "--quiet",
+            "--out", str(stopped)]
+    p = subprocess.Popen(args, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    probe = stopped / "probe_0.csv"
+    while time.monotonic() < deadline and p.poll() is None:
+        if probe.exists() and probe.read_text().count("\n") > 20:
+            break
+        time.sleep(0.001)
+    assert p.poll() is None, "the run ended before the signal"
+    p.send_signal(signal.SIGTERM)
+    p.communicate(timeout=60)
+    assert p.returncode == -signal.SIGTERM
+    first = json.loads((stopped / "summary.json").read_text())
+    assert first["complete"] is False and "checkpoint.bin" in first["files"]
+
+    r = duct(resume=str(stopped))
+    s = r["summary"]
+    assert s["complete"] is True
+    assert s["resumed_from_step"] == first["steps_completed"]
+    assert s["resume_command_line"].startswith("python: sphdrp.duct(") and "resume=" in s["resume_command_line"]
+    assert not (stopped / "checkpoint.bin").exists()
+    whole = tmp_path / "whole"
+    w = duct(**RESUMABLE, out=str(whole))
+    assert s["files"] == w["summary"]["files"]
+    for name in ("probe_0.csv", "probe_1.csv", "dispersion_measured.csv"):
+        assert (stopped / name).read_bytes() == (whole / name).read_bytes(), name
+    for i in range(2):
+        for c in r["probes"][i]:
+            np.testing.assert_array_equal(r["probes"][i][c], w["probes"][i][c])
+    # Nothing left to resume.
+    with pytest.raises(ValueError, match=r"^resume: .*checkpoint.bin' does not exist"):
+        duct(resume=str(stopped))
+
+
+def test_duct_checkpoint_options_are_checked(duct, tmp_path):
+    with pytest.raises(ValueError, match=r"^checkpoint_every: 0 is outside 1\.\.1000000000"):
+        duct(**RESUMABLE, checkpoint_every=0, out=str(tmp_path / "a"))
+    with pytest.raises((ValueError, TypeError), match="checkpoint_every"):
+        duct(**RESUMABLE, checkpoint_every=1.5, out=str(tmp_path / "a"))
+    with pytest.raises(ValueError, match=r"^checkpoint_every: needs out "):
+        duct(**RESUMABLE, checkpoint_every=10)
+    assert not (tmp_path / "a").exists()
+    # A complete run with checkpoints leaves none behind, and its records are the plain run's.
+    c = duct(**RESUMABLE, checkpoint_every=1000, out=str(tmp_path / "c"))
+    assert not (tmp_path / "c" / "checkpoint.bin").exists()
+    assert "checkpoint.bin" not in c["summary"]["files"]
+    plain = duct(**RESUMABLE)
+    for a, b in zip(c["probes"], plain["probes"], strict=True):
+        for col in a:
+            np.testing.assert_array_equal(a[col], b[col])
+    (tmp_path / "c" / "checkpoint.bin").write_bytes(b"")
+    with pytest.raises(ValueError, match=r"^resume: takes no other option but quiet and checkpoint_every "):
+        duct(resume=str(tmp_path / "c"), q=2.0)
+    with pytest.raises(ValueError, match=r"^resume: .*truncated"):
+        duct(resume=str(tmp_path / "c"))
