@@ -146,6 +146,25 @@ TEST_P(DuctResume, ContinuesToTheUninterruptedRecordBitForBit) {
     EXPECT_EQ(rows.v, full_rows.v);
   }
 
+  // A resumed run checkpoints too (at 192, then at its stop, 220): each continues to the same record.
+  {
+    DuctSolver second(c);
+    std::vector<DuctCheckpoint> again;
+    RunCallbacks cb;
+    cb.stop = [&]() -> std::string { return second.steps() == 220 ? "again" : ""; };
+    cb.checkpoint = [&](const DuctCheckpoint& k) { again.push_back(k); };
+    cb.checkpoint_every = 64;
+    const RunResult part = run(second, cb, &saved[1]);  // from step 128
+    EXPECT_EQ(part.steps, 220);
+    ASSERT_EQ(again.size(), 2U);
+    EXPECT_EQ(again[0].steps, 192);
+    EXPECT_EQ(again[1].steps, 220);
+    for (const DuctCheckpoint& k : again) {
+      DuctSolver third(c);
+      expect_same_records(full, run(third, {}, &k));
+    }
+  }
+
   // The test sees the PML's state: continuing without p_y gives another record.
   DuctCheckpoint no_py = saved[2];
   const std::size_t sb = static_cast<std::size_t>(no_py.scalar_bytes);
