@@ -200,6 +200,25 @@ TEST(DuctResumeRun, ClosedBoxKeepsTheInvariantItStartedWith) {
   EXPECT_EQ(rest.mean_pressure_begin, full.mean_pressure_begin);
 }
 
+TEST(DuctResumeRun, StoppedBeforeItsFirstStepAnEmptyRecordResumes) {
+  // A signal before step 0: the checkpoint holds no rows (and the closed box no p_y).
+  for (const DuctConfig& c : {tiny_duct(sphdrp::Integrator::leapfrog, Precision::double_precision), [] {
+                                DuctConfig b = closed_box(0.3, 0.3);
+                                b.t_end = 50 * b.dt;
+                                return b;
+                              }()}) {
+    DuctCheckpoint k = stopped_run(c, 0, 1000).at(0);
+    EXPECT_EQ(k.steps, 0);
+    EXPECT_TRUE(k.t.empty());
+    k.fingerprint = config_fingerprint(c);
+    DuctSolver s(c);
+    const std::size_t n = s.scene().size(), pml = n - s.scene().first_pml();
+    const DuctCheckpoint back = decode_checkpoint(encode_checkpoint(k, n, pml), "checkpoint.bin");
+    DuctSolver whole(c);
+    expect_same_records(run(whole), run(s, {}, &back));
+  }
+}
+
 TEST(DuctResumeRun, RefusesACheckpointOfAnotherRun) {
   const DuctConfig c = tiny_duct(sphdrp::Integrator::leapfrog, Precision::double_precision);
   const std::vector<DuctCheckpoint> saved = stopped_run(c, 20, 1000);

@@ -32,7 +32,7 @@ void put_text(std::string& out, const std::string& s) {
 }
 
 void put_doubles(std::string& out, const std::vector<double>& a) {
-  out.append(reinterpret_cast<const char*>(a.data()), a.size() * sizeof(double));
+  if (!a.empty()) out.append(reinterpret_cast<const char*>(a.data()), a.size() * sizeof(double));
 }
 
 /// Reads the checkpoint's bytes in order; every read is bounds-checked.
@@ -55,7 +55,8 @@ class CheckpointReader {
   std::vector<double> doubles(std::uint64_t n) {
     if (n > (b_.size() - pos_) / sizeof(double)) fail("truncated inside its body");
     std::vector<double> out(static_cast<std::size_t>(n));
-    std::memcpy(out.data(), take(n * sizeof(double)).data(), static_cast<std::size_t>(n) * sizeof(double));
+    const std::string_view bytes = take(n * sizeof(double));
+    if (n > 0) std::memcpy(out.data(), bytes.data(), bytes.size());  // no null pointer for an empty record
     return out;
   }
   std::string text() { return std::string(take(get<std::uint64_t>())); }

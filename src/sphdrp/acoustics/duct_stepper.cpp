@@ -52,7 +52,7 @@ class StepperBase : public FieldStepper {
     std::string out;
     out.reserve(state_size());
     for (const auto* f : {&state_.p, &state_.u, &state_.v, &state_.py})
-      out.append(reinterpret_cast<const char*>(f->data()), f->size() * sizeof(T));
+      if (!f->empty()) out.append(reinterpret_cast<const char*>(f->data()), f->size() * sizeof(T));
     return out;
   }
   void set_state_bytes(std::string_view bytes) override {
@@ -60,6 +60,7 @@ class StepperBase : public FieldStepper {
       throw std::length_error(fmt::format("set_state_bytes: {} bytes, expected {}", bytes.size(), state_size()));
     const char* src = bytes.data();
     for (auto* f : {&state_.p, &state_.u, &state_.v, &state_.py}) {
+      if (f->empty()) continue;  // no PML: no p_y (and no pointer to copy to)
       std::memcpy(f->data(), src, f->size() * sizeof(T));
       src += f->size() * sizeof(T);
     }
