@@ -36,7 +36,7 @@ namespace {
 
 constexpr long total_steps = 100000;
 constexpr long window = 10000;
-constexpr long every = 50;  // the invariant costs one gradient: evaluated every 50 steps
+constexpr long invariant_every = 50;  // the invariant costs one gradient: evaluated every 50 steps
 
 DuctConfig box20(XBoundary xb, YBoundary yb) {
   DuctConfig c = closed_box(20 * 0.03, 20 * 0.03);
@@ -70,7 +70,7 @@ Drift measure(const DuctConfig& c, long steps = total_steps) {
   double i_last_start = 0.0, e_lo = INFINITY, e_hi = 0.0, e_sum = 0.0;
   long e_count = 0;
   for (long n = 0; n <= steps; ++n) {
-    if (n % every == 0) {
+    if (n % invariant_every == 0) {
       const double inv = s.leapfrog_invariant();
       const double dev = std::abs(inv - i0) / i0;
       d.overall = std::max(d.overall, dev);
