@@ -50,7 +50,7 @@ set(SPHDRP_TEST_PCH
   <vector>)
 
 # sphdrp_test_executable(NAME LABEL label LIBS libs...): an executable (sources added later by
-# sphdrp_test_sources) whose tests CTest discovers after the link.
+# sphdrp_test_sources) whose test suites CTest lists after the link.
 function(sphdrp_test_executable name)
   cmake_parse_arguments(ARG "" "LABEL" "LIBS" ${ARGN})
   add_executable(${name})
