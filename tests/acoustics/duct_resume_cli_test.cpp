@@ -58,40 +58,6 @@ sphdrp::test::CliRun run_duct_cli(const std::string& args) {
   return sphdrp::test::run_shell(fmt::format("'{}' duct {}", SPHDRP_CLI, args), false);
 }
 
-/// Starts `sphdrp duct <args>` (no shell) with SIGINT/SIGTERM at their default actions.
-pid_t start_duct(const std::vector<std::string>& args, const fs::path& err) {
-  std::vector<std::string> argv_s = {SPHDRP_CLI, "duct"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::signal(SIGINT, SIG_DFL);
-    ::signal(SIGTERM, SIG_DFL);
-    sigset_t none;
-    sigemptyset(&none);
-    ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) ::dup2(fd, 2);
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int wait_child(pid_t pid, double seconds) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  int status = 0;
-  while (std::chrono::steady_clock::now() < until) {
-    if (::waitpid(pid, &status, WNOHANG) == pid) return status;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ::kill(pid, SIGKILL);
-  ::waitpid(pid, &status, 0);
-  return -1;
-}
-
 /// Data rows of a probe file (either layout).
 long probe_rows(const fs::path& file) {
   std::istringstream in(slurp(file));
@@ -109,7 +75,7 @@ int stop_run(const fs::path& out, const std::vector<std::string>& extra, int sig
   std::vector<std::string> args = small_run;
   args.insert(args.end(), extra.begin(), extra.end());
   args.insert(args.end(), {"--out", out.string()});
-  const pid_t pid = start_duct(args, out.string() + ".stderr");
+  const pid_t pid = sphdrp::test::spawn_duct(args, out.string() + ".stderr");
   if (pid <= 0) return -1;
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < until && !ready(out)) {
@@ -118,7 +84,7 @@ int stop_run(const fs::path& out, const std::vector<std::string>& extra, int sig
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ::kill(pid, sig);
-  return wait_child(pid, 60.0);
+  return sphdrp::test::wait_for_process(pid, 60.0);
 }
 
 /// Every regular file of a directory and its bytes.

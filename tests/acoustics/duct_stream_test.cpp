@@ -75,41 +75,8 @@ std::vector<std::string> temporaries(const fs::path& dir) {
   return out;
 }
 
-/// Starts `sphdrp duct <args>` (no shell), stderr into `err`, with SIGINT and SIGTERM at their
-/// default actions (a test run from a background shell may inherit them ignored).
-pid_t spawn_duct(const std::vector<std::string>& args, const fs::path& err) {
-  std::vector<std::string> argv_s = {SPHDRP_CLI, "duct"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::signal(SIGINT, SIG_DFL);
-    ::signal(SIGTERM, SIG_DFL);
-    sigset_t none;
-    sigemptyset(&none);
-    ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) ::dup2(fd, 2);
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-/// Waits up to `seconds` for the child; kills it (SIGKILL) and returns -1 when it does not end.
-int wait_for(pid_t pid, double seconds) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  int status = 0;
-  while (std::chrono::steady_clock::now() < until) {
-    if (::waitpid(pid, &status, WNOHANG) == pid) return status;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ::kill(pid, SIGKILL);
-  ::waitpid(pid, &status, 0);
-  return -1;
-}
+using sphdrp::test::spawn_duct;
+using sphdrp::test::wait_for_process;
 
 /// The data rows (lines not starting with '#', after the header) of a CSV text.
 std::vector<std::string> data_rows(const std::string& csv) {
@@ -159,7 +126,7 @@ TEST_P(DuctSignal, StopsAtTheNextStepWithTheRecordSoFar) {
   ASSERT_GE(rows, 300) << "no probe rows streamed within 60 s";
   EXPECT_FALSE(fs::exists(out / "summary.json"));  // the run has not ended
   ASSERT_EQ(::kill(pid, sig), 0);
-  const int status = wait_for(pid, 60.0);
+  const int status = wait_for_process(pid, 60.0);
   ASSERT_NE(status, -1) << "the run did not stop within 60 s of " << name;
   // Ended by the signal itself (default action re-raised): a shell reports 128 + n.
   ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << (WIFEXITED(status) ? WEXITSTATUS(status) : -1);
@@ -380,7 +347,7 @@ TEST(PaperSignal, SigtermWhileComputingLeavesNothing) {
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
-  const int status = wait_for(pid, 60.0);
+  const int status = wait_for_process(pid, 60.0);
   ASSERT_NE(status, -1);
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) GTEST_SKIP() << "paper finished within 0.3 s";
   ASSERT_TRUE(WIFSIGNALED(status));

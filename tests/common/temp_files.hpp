@@ -2,9 +2,13 @@
 // Temporary directories, whole-file reads and runs of a command for the tests that run the
 // command line.
 
+#include <fcntl.h>
+#include <signal.h>
 #include <stdlib.h>  // mkdtemp
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 namespace sphdrp::test {
@@ -66,7 +71,51 @@ inline CliRun run_shell(const std::string& command, bool capture_stdout = true) 
   return r;
 }
 
+/// Starts `argv` (argv[0] a path; no shell) with its standard error into `err`, and SIGINT and
+/// SIGTERM at their default actions (a test run from a background shell may inherit them
+/// ignored). Returns the child's pid.
+inline pid_t spawn_process(const std::vector<std::string>& argv_strings, const std::filesystem::path& err) {
+  std::vector<std::string> argv_s = argv_strings;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) ::dup2(fd, 2);
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Waits up to `seconds` for the child; kills it (SIGKILL) and returns -1 when it does not end.
+/// Otherwise its wait status.
+inline int wait_for_process(pid_t pid, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < until) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) return status;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return -1;
+}
+
 #ifdef SPHDRP_CLI
+/// Starts `sphdrp duct <args>` with spawn_process.
+inline pid_t spawn_duct(const std::vector<std::string>& args, const std::filesystem::path& err) {
+  std::vector<std::string> argv = {SPHDRP_CLI, "duct"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return spawn_process(argv, err);
+}
+
 /// Runs `sphdrp <args>` (args already shell-quoted where needed).
 inline CliRun run_cli(const std::string& args, bool capture_stdout = true) {
   return run_shell("'" + std::string(SPHDRP_CLI) + "' " + args, capture_stdout);
