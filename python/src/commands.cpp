@@ -335,6 +335,9 @@ void bind_commands(py::module_& m) {
         api::write_output(text, path);
       },
       py::arg("text"), py::arg("path"), "Writes one file atomically (the command line's writer).");
+  // The commands and their field tables are function-local statics: made here, at import and
+  // under the GIL, not by the first of two threads calling at once.
+  (void)commands();
 }
 
 }  // namespace sphdrp::python

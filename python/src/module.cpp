@@ -9,6 +9,7 @@
 // sphdrp::computation_error (an optimiser that failed on valid input) and blow_up raise
 // RuntimeError. The computations run without the GIL.
 
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <new>
@@ -39,6 +40,14 @@ PYBIND11_MODULE(_core, m) {
       PyErr_SetString(PyExc_ValueError, sphdrp::message_of(e, sphdrp::Spelling::python).c_str());
     }
   });
+
+  // NumPy's C API is looked up once, in a function-local static of pybind11 (npy_api::get), whose
+  // first use imports numpy. Done lazily, by the first call to make a NumPy array, two threads
+  // whose first calls overlap deadlock: one holds that static's guard while the import waits for
+  // the GIL, the other holds the GIL while it waits for the guard. Here, at import, it happens
+  // once under the GIL (tests/python/test_hostile.py::test_first_calls_from_two_threads).
+  (void)py::module_::import("numpy");
+  (void)py::array_t<double>(0);
 
   sphdrp::python::bind_commands(m);
   sphdrp::python::bind_kernel(m);
