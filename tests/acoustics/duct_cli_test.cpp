@@ -86,7 +86,9 @@ TEST(DuctCli, ToneBurstWithCorrection) {
   std::ofstream(cfg) << "frequency = 400.0\n";
   const CliRun bad = duct(fmt::format("{} --config {} --out {}", small, cfg.string(), (tmp.path / "x").string()), tmp);
   EXPECT_EQ(bad.status, 2);
-  EXPECT_TRUE(StartsWith(bad.err, "sphdrp duct: --frequency: needs --source tone-burst")) << bad.err;
+  // The file's value: its error names the file, line and key (not an option that was not given).
+  EXPECT_TRUE(StartsWith(bad.err, fmt::format("sphdrp duct: --config: {}:1:", cfg.string()))) << bad.err;
+  EXPECT_NE(bad.err.find("key 'frequency': needs source tone-burst"), std::string::npos) << bad.err;
 }
 
 TEST(DuctCli, ConfigFileWithFlagsOverriding) {

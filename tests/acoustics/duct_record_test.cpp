@@ -221,14 +221,16 @@ TEST(DuctRecord, AKernelFileIsCopiedHashedAndAChangedOneRefused) {
   EXPECT_EQ(s2["design"]["sha256"], digest);
   EXPECT_FALSE(s2.contains("warnings") && !s2["warnings"].empty()) << s2["warnings"];  // it runs as designed
   EXPECT_EQ(slurp(again / "kernel.json"), slurp(dir / "kernel.json"));
-  // The copy changed (still a valid kernel file): refused, one line naming --kernel, nothing written.
+  // The copy changed (still a valid kernel file): refused, one line naming the record's key, nothing written.
   std::ofstream(dir / "kernel.json", std::ios::app) << "\n";
   const CliRun b = record_duct(
       elsewhere, fmt::format("--config '{}' --out '{}' --quiet", (dir / "run.toml").string(), bad.string()));
   EXPECT_EQ(b.status, 2);
   EXPECT_EQ(record_lines(b.err), 1) << b.err;
-  EXPECT_TRUE(
-      StartsWith(b.err, fmt::format("sphdrp duct: --kernel: '{}' has SHA-256 ", (dir / "kernel.json").string())))
+  // The kernel is run.toml's: the error names that file, line and key.
+  EXPECT_TRUE(StartsWith(b.err, fmt::format("sphdrp duct: --config: {}:", (dir / "run.toml").string()))) << b.err;
+  EXPECT_NE(b.err.find(fmt::format("key 'kernel': '{}' has SHA-256 ", (dir / "kernel.json").string())),
+            std::string::npos)
       << b.err;
   EXPECT_TRUE(Contains(b.err, digest)) << b.err;
   EXPECT_FALSE(fs::exists(bad));

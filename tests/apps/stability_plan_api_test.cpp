@@ -92,9 +92,11 @@ TEST(StabilityApi, ChecksNameTheOptionFirst) {
     edit(req);
     return cli_message([&] { (void)stability(req, "test"); });
   };
-  EXPECT_EQ(message([](StabilityRequest& r) { r.cfl = {-1.0}; }), "--cfl: -1 must be finite and > 0");
+  EXPECT_EQ(message([](StabilityRequest& r) { r.cfl = {-1.0}; }), "--cfl: -1 must be finite and in (0, 100]");
   EXPECT_EQ(message([](StabilityRequest& r) { r.cfl_fraction = std::vector<double>{NAN}; }),
-            "--cfl-fraction: nan must be finite and > 0");
+            "--cfl-fraction: nan must be finite and in (0, 100]");
+  EXPECT_EQ(message([](StabilityRequest& r) { r.cfl_fraction = std::vector<double>{1e308}; }),
+            "--cfl-fraction: 1e+308 must be finite and in (0, 100]");
   EXPECT_EQ(message([](StabilityRequest& r) { r.n = 0; }), "--n: 0 is outside 1..1000000");
   EXPECT_EQ(message([](StabilityRequest& r) { r.kdx_max = 4.0; }), "--kdx-max: 4 must be finite and in (0, pi]");
   EXPECT_EQ(message([](StabilityRequest& r) { r.integrator = "euler"; }),
@@ -153,7 +155,8 @@ TEST(PlanApi, ChecksNameTheOptionFirst) {
   };
   EXPECT_EQ(message([](PlanRequest& r) { r.fmax.reset(); }), "--fmax is required");
   EXPECT_EQ(message([](PlanRequest& r) { r.distance = -2.0; }), "--distance: -2 must be finite and > 0");
-  EXPECT_EQ(message([](PlanRequest& r) { r.q = {0.0}; }), "--q: 0 must be finite and > 0");
+  EXPECT_TRUE(StartsWith(message([](PlanRequest& r) { r.q = {0.0}; }), "--q: 0 must be finite and in (0, 20]"));
+  EXPECT_TRUE(StartsWith(message([](PlanRequest& r) { r.q = {21.0}; }), "--q: 21 must be finite and in (0, 20]"));
   EXPECT_EQ(message([](PlanRequest& r) { r.correction = "all"; }),
             "--correction: unknown 'all'; valid: none, first-moment, both");
   EXPECT_EQ(message([](PlanRequest& r) { r.integrators = {"euler"}; }),

@@ -38,7 +38,8 @@ TEST(Planner, ValidatesTheProblem) {
   p = duct_problem();
   p.time_span = -1;
   EXPECT_EQ(test::parameter_of([&] { p.validate(); }), "time_span");
-  EXPECT_EQ(message_of([&] { p.validate(); }), "--time-span: -1 must be finite and >= 0 (s; 0: distance / c0)");
+  EXPECT_EQ(message_of([&] { p.validate(); }),
+            "--time-span: -1 must be finite and in [1e-12, 1e12] (s; 0: distance / c0)");
 }
 
 TEST(Planner, ErrorModelMatchesCd2ClosedForm) {

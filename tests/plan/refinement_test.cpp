@@ -73,7 +73,7 @@ TEST(PlanRefinement, RespectsTheCflBoundItIsGiven) {
     FAIL() << "accepted --max-cfl-fraction 1.5";
   } catch (const invalid_input& e) {
     EXPECT_EQ(e.parameter(), "max_cfl_fraction");
-    EXPECT_EQ(e.render(Spelling::cli).rfind("--max-cfl-fraction: 1.5 must be in (0, 1]", 0), 0u) << e.what();
+    EXPECT_EQ(e.render(Spelling::cli).rfind("--max-cfl-fraction: 1.5 must be in [1e-6, 1]", 0), 0u) << e.what();
   }
 }
 

@@ -7,14 +7,17 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "sphdrp/acoustics/duct_scene.hpp"
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/limits.hpp"
 #include "sphdrp/common/sha256.hpp"
 #include "sphdrp/kernels/kernel.hpp"
+#include "sphdrp/lattice/lattice.hpp"
 
 namespace sphdrp::acoustics {
 namespace {
@@ -110,14 +113,30 @@ double DuctConfig::effective_t_end() const {
   return 2.0 * source_delay() + xmax / c0 + 1.0 / bandwidth;
 }
 
+namespace {
+
+/// The option that makes the duct too large: `dx` when it is below its default, else the longer
+/// of `length` and `height` in particles.
+const char* size_driver(const DuctConfig& c) {
+  if (c.dx < DuctConfig{}.dx) return "dx";
+  return c.length >= c.height ? "length" : "height";
+}
+
+}  // namespace
+
 void validate(const DuctConfig& c) {
-  require_positive("q", c.q);
+  require_q("q", c.q);
   require_positive("dx", c.dx);
   require_positive("dt", c.dt);
   require_positive("length", c.length);
   require_positive("height", c.height);
   require_positive("rho0", c.rho0);
   require_positive("c0", c.c0);
+  // Bounded (limits.hpp), so that rho0 c0^2 and p / rho0 stay finite: an unbounded density or
+  // speed of sound blows the run up, or reports it against `dt`.
+  for (const auto& [name, v] : {std::pair{"rho0", c.rho0}, std::pair{"c0", c.c0}})
+    if (v < min_physical_scale || v > max_physical_scale)
+      throw invalid_input(name, fmt::format("{} is outside [1e-12, 1e12]", v));
   require_positive("amplitude", c.amplitude);
   require_positive("bandwidth", c.bandwidth);
   require_positive("pml_alpha", c.pml_alpha);
@@ -160,10 +179,14 @@ void validate(const DuctConfig& c) {
   if (nx < 1.0 || ny < 1.0)
     throw invalid_input("dx",
                         fmt::format("{} must not exceed the duct's length {} and height {}", c.dx, c.length, c.height));
-  if (nx * ny > 2.0e8) throw invalid_input("dx", fmt::format("{} gives {:.3g} particles; at most 2e8", c.dx, nx * ny));
+  if (nx * ny > 2.0e8)
+    throw invalid_input(size_driver(c), fmt::format("{} m x {} m at dx {} m gives {:.3g} particles; at most 2e8",
+                                                    c.length, c.height, c.dx, nx * ny));
   const double steps = c.effective_t_end() / c.dt;
   if (steps > 1.0e9)
     throw invalid_input("t_end", fmt::format("{} needs {:.3g} steps of dt; at most 1e9", c.effective_t_end(), steps));
+  if (c.probes.size() > static_cast<std::size_t>(max_probes))
+    throw invalid_input("probe", fmt::format("{} probes; at most {}", c.probes.size(), max_probes));
   for (const auto& p : c.probes) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || p.x < 0.0 || p.x > c.length || p.y < 0.0 || p.y > c.height)
       throw invalid_input(
@@ -213,7 +236,7 @@ const FieldTable<DuctConfig>& duct_fields() {
          .default_note = "not checked"},
         [](auto& c) -> auto& { return c.kernel_sha256; });
     add(
-        {.name = "q", .help = "h/dx", .range = "> 0", .default_note = "1.02, or a kernel file's design q"},
+        {.name = "q", .help = "h/dx", .range = "in (0, 20]", .default_note = "1.02, or a kernel file's design q"},
         [](auto& c) -> auto& { return c.q; });
     add(
         {.name = "dx", .help = "particle spacing dx = dy (m)", .range = "> 0"}, [](auto& c) -> auto& { return c.dx; });
@@ -251,7 +274,7 @@ const FieldTable<DuctConfig>& duct_fields() {
         {.name = "probe",
          .type = FieldType::texts,
          .help = "probe X,Y in metres (repeatable; TOML: [x, y], [[x, y], ...] or \"x,y\")",
-         .range = "X,Y inside the duct",
+         .range = "X,Y inside the duct; at most 100 probes",
          .default_note = "the duct's centre",
          .repeatable = true},
         [](C& c, const Value& v) {
@@ -312,9 +335,11 @@ const FieldTable<DuctConfig>& duct_fields() {
         {.name = "allow_unstable", .help = "run even above the stability limit", .range = "a flag"},
         [](auto& c) -> auto& { return c.allow_unstable; });
     add(
-        {.name = "rho0", .help = "air density (kg/m^3)", .range = "> 0"}, [](auto& c) -> auto& { return c.rho0; });
+        {.name = "rho0", .help = "air density (kg/m^3)", .range = "in [1e-12, 1e12]"},
+        [](auto& c) -> auto& { return c.rho0; });
     add(
-        {.name = "c0", .help = "sound speed (m/s)", .range = "> 0"}, [](auto& c) -> auto& { return c.c0; });
+        {.name = "c0", .help = "sound speed (m/s)", .range = "in [1e-12, 1e12]"},
+        [](auto& c) -> auto& { return c.c0; });
     add(
         {.name = "amplitude", .help = "source amplitude A (Pa)", .range = "> 0"},
         [](auto& c) -> auto& { return c.amplitude; });
@@ -452,7 +477,8 @@ Value toml_value(const toml::node& n, const FieldInfo& f) {
 
 }  // namespace
 
-std::vector<std::string> apply_toml_text(DuctConfig& c, std::string_view text, std::string_view source_name) {
+std::vector<std::string> apply_toml_text(DuctConfig& c, std::string_view text, std::string_view source_name,
+                                         std::map<std::string, std::string>* where_of) {
   toml::table tbl;
   try {
     tbl = toml::parse(text, source_name);
@@ -482,22 +508,16 @@ std::vector<std::string> apply_toml_text(DuctConfig& c, std::string_view text, s
       throw invalid_input("config", fmt::format("{}: {}", where, message_of(e, Spelling::toml)));
     }
     set.push_back(field->info.name);
+    if (where_of != nullptr) (*where_of)[field->info.name] = where;
   }
   return set;
 }
 
-std::vector<std::string> apply_toml_file(DuctConfig& c, const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw invalid_input("config", fmt::format("'{}' is not a regular file", path.string()));
-  constexpr std::uintmax_t max_bytes = 1 << 20;
-  if (std::filesystem::file_size(path, ec) > max_bytes)
-    throw invalid_input("config", fmt::format("'{}' is larger than 1 MiB", path.string()));
-  std::ifstream in(path);
-  if (!in) throw invalid_input("config", fmt::format("cannot read '{}'", path.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::vector<std::string> set = apply_toml_text(c, ss.str(), path.string());
+std::vector<std::string> apply_toml_file(DuctConfig& c, const std::filesystem::path& path,
+                                         std::map<std::string, std::string>* where_of) {
+  const std::string text =
+      read_input_file("config", path.string(), max_config_file_bytes, fmt::format("'{}': ", path.string()));
+  std::vector<std::string> set = apply_toml_text(c, text, path.string(), where_of);
   // A kernel file named by a relative path is where the TOML file says, not where it is read from.
   const bool kernel_file = c.kernel.ends_with(".json") || c.kernel.find('/') != std::string::npos;
   if (std::find(set.begin(), set.end(), "kernel") != set.end() && kernel_file &&
@@ -507,19 +527,17 @@ std::vector<std::string> apply_toml_file(DuctConfig& c, const std::filesystem::p
 }
 
 std::string kernel_file_bytes(const DuctConfig& c) {
-  std::ifstream in(c.kernel, std::ios::binary);
-  if (!in) throw invalid_input("kernel", fmt::format("cannot read '{}'", c.kernel));
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string bytes =
+      read_input_file("kernel", c.kernel, max_kernel_file_bytes, fmt::format("{}: (file): ", c.kernel));
   if (c.kernel_sha256) {
     std::string want = *c.kernel_sha256;
     std::transform(want.begin(), want.end(), want.begin(), [](unsigned char ch) { return std::tolower(ch); });
-    if (const std::string digest = sha256_hex(ss.str()); digest != want)
+    if (const std::string digest = sha256_hex(bytes); digest != want)
       throw invalid_input("kernel", fmt::format("'{}' has SHA-256 {}, not the {} of `kernel_sha256` (the file's bytes "
                                                 "are not the recorded file's)",
                                                 c.kernel, digest, want));
   }
-  return ss.str();
+  return bytes;
 }
 
 void apply_kernel_design(DuctConfig& c, const std::vector<std::string>& given) {
@@ -562,23 +580,86 @@ void apply_kernel_design(DuctConfig& c, const std::vector<std::string>& given) {
 DuctConfig resolve_config(const Given& given) {
   DuctConfig c;  // defaults, then the config file, then the values given, then the kernel file's design
   std::vector<std::string> set;
+  std::map<std::string, std::string> in_file;  // field -> "file:line:col: key 'k'" of the config file
   for (const auto& [name, value] : given)
-    if (name == "config") set = apply_toml_file(c, detail::to_text(value, {.name = "config"}));
+    if (name == "config") set = apply_toml_file(c, detail::to_text(value, {.name = "config"}), &in_file);
   duct_fields().apply(c, given);
   auto is_given = [&](std::string_view name) {
     return std::any_of(given.begin(), given.end(), [&](const auto& g) { return g.first == name; });
+  };
+  // A value of the config file found bad by the checks below is the file's: its error names the
+  // file, line and key (`config`), not an option that was not given.
+  auto checked = [&](auto&& check) {
+    try {
+      check();
+    } catch (const invalid_input& e) {
+      const auto it = in_file.find(e.parameter());
+      if (it == in_file.end() || is_given(e.parameter())) throw;
+      throw invalid_input("config", fmt::format("{}: {}", it->second, spell_references(e.detail(), Spelling::toml)));
+    }
   };
   // The file's kernel_sha256 is its kernel's: a kernel given over the file's is not checked by it.
   if (is_given("kernel") && !is_given("kernel_sha256")) c.kernel_sha256.reset();
   for (const auto& [name, value] : given) set.push_back(name);
   if (c.source == SourceKind::tone_burst && std::find(set.begin(), set.end(), "bandwidth") != set.end())
-    throw invalid_input("bandwidth",
-                        "applies to `source` gaussian only (the tone burst's spectrum is set by `frequency` and "
-                        "`cycles`)");
-  validate(c);  // the values given first, as named; then what the kernel file changes
-  apply_kernel_design(c, set);
-  validate(c);
+    checked([] {
+      throw invalid_input("bandwidth",
+                          "applies to `source` gaussian only (the tone burst's spectrum is set by `frequency` and "
+                          "`cycles`)");
+    });
+  checked([&] { validate(c); });  // the values given first, as named; then what the kernel file changes
+  checked([&] { apply_kernel_design(c, set); });
+  checked([&] { validate(c); });
+  checked([&] { require_fits_in_memory(c); });
+  // `overwrite` empties `out`: never a directory that holds an input of the run.
+  if (c.overwrite) {
+    std::vector<std::pair<std::string, std::string>> inputs;
+    for (const auto& [name, value] : given)
+      if (name == "config") inputs.emplace_back("config", detail::to_text(value, {.name = "config"}));
+    if (c.design) inputs.emplace_back("kernel", c.kernel);
+    std::error_code ec;
+    const std::filesystem::path out = std::filesystem::weakly_canonical(c.out, ec);
+    for (const auto& [name, path] : inputs) {
+      std::error_code ec2;
+      const std::filesystem::path in = std::filesystem::weakly_canonical(path, ec2);
+      if (ec || ec2 || out.empty()) continue;
+      const auto [o, i] = std::mismatch(out.begin(), out.end(), in.begin(), in.end());
+      if (o == out.end() || (o->empty() && std::next(o) == out.end()))
+        throw invalid_input("overwrite", fmt::format("`out` '{}' holds the `{}` file '{}': `overwrite` would delete "
+                                                     "it (give another `out`)",
+                                                     c.out, name, path));
+    }
+  }
   return c;
+}
+
+double estimated_bytes(const DuctConfig& c, double support_factor, double* records) {
+  // Measured (Release, 2D, leapfrog, assembled operator): 560 B per particle with the 12
+  // neighbours of cubic q = 1.02, 1665 B with the 50 of q = 2 (about 29 B per neighbour), RK4
+  // 95 B more; 228 B per step for one probe (time, p, u, v and the probe file's row). Rounded up.
+  const double nx = std::round(c.length / c.dx) + c.pml_layers, ny = std::max(1.0, std::round(c.height / c.dx));
+  const double neighbours = static_cast<double>(Lattice(LatticeKind::square).neighbours(support_factor * c.q).size());
+  const double per_particle = (c.integrator == Integrator::rk4 ? 400.0 : 300.0) + 32.0 * (neighbours + 1.0);
+  const double steps = std::ceil(c.effective_t_end() / c.dt);
+  const double probes = static_cast<double>(c.effective_probes().size());
+  const double r = steps * (16.0 + 240.0 * probes);
+  if (records != nullptr) *records = r;
+  return nx * ny * per_particle + r;
+}
+
+void require_fits_in_memory(const DuctConfig& c) {
+  double records = 0.0;
+  const double bytes = estimated_bytes(c, resolve_kernel(c.kernel).support_factor(), &records);
+  if (records > 0.5 * bytes)  // the probe records (a row per step) drive it
+    require_fits("t_end", bytes,
+                 fmt::format("{:.3g} steps of dt recorded at {} probe(s)", std::ceil(c.effective_t_end() / c.dt),
+                             c.effective_probes().size()),
+                 "shorten `t_end`, raise `dt` or give fewer `probe` options");
+  else
+    require_fits(size_driver(c), bytes,
+                 fmt::format("{:.3g} particles",
+                             (std::round(c.length / c.dx) + c.pml_layers) * std::max(1.0, std::round(c.height / c.dx))),
+                 "raise `dx`, or shrink `length`, `height`, `pml_layers` or `q`");
 }
 
 bool describes_the_run(const FieldInfo& f) { return f.toml && f.name != "out" && f.name != "quiet"; }

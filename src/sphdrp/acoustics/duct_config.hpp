@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -157,6 +158,15 @@ struct DuctConfig {
 /// correction needs the assembled operator.
 void validate(const DuctConfig& config);
 
+/// The memory a run of `config` needs, about (bytes, rounded up from measurements): particles x
+/// (fields + neighbours of a support of support_factor x q) + steps x probes (the records kept
+/// for every step). `records`, when given, receives the second part.
+[[nodiscard]] double estimated_bytes(const DuctConfig& config, double support_factor, double* records = nullptr);
+
+/// Refuses (invalid_input on `dx`, or on `t_end` when the probe records dominate) a run whose
+/// estimated_bytes exceed min(8 GiB, physical memory) (common/limits.hpp), before allocating.
+void require_fits_in_memory(const DuctConfig& config);
+
 /// The options of `sphdrp duct` (common/fields.hpp): the command line's options, the Python
 /// keywords, the TOML keys of a config file (the fields marked toml, spelled with '-') and the
 /// summary's `inputs` all come from this table.
@@ -167,7 +177,8 @@ void validate(const DuctConfig& config);
 
 /// Defaults, then the config file (field "config", when given), then every other value given (a
 /// `kernel` given over the file's drops the file's `kernel_sha256`, unless that is given too);
-/// then the kernel file's design (apply_kernel_design); then validate(). The one path from
+/// then the kernel file's design (apply_kernel_design); then validate() and
+/// require_fits_in_memory(). The one path from
 /// options to a configuration (CLI and Python).
 [[nodiscard]] DuctConfig resolve_config(const Given& given);
 
@@ -190,11 +201,14 @@ void apply_kernel_design(DuctConfig& config, const std::vector<std::string>& giv
 /// "config" whose detail names the file, line, column and key ("duct.toml:3:1: key 'q': must be
 /// a number"). `probe` is [x, y], an array of [x, y] pairs, "x,y" or an array of "x,y" strings.
 /// Only regular files up to 1 MiB are read (a FIFO or device is refused, not waited on).
-/// Returns the names of the fields it set ("pml_alpha").
-std::vector<std::string> apply_toml_file(DuctConfig& config, const std::filesystem::path& path);
+/// Returns the names of the fields it set ("pml_alpha"); `where`, when given, receives for each
+/// the place of its key ("duct.toml:3:1: key 'q'"), for errors found later (resolve_config).
+std::vector<std::string> apply_toml_file(DuctConfig& config, const std::filesystem::path& path,
+                                         std::map<std::string, std::string>* where = nullptr);
 /// The same for TOML text (tests); paths as written.
 std::vector<std::string> apply_toml_text(DuctConfig& config, std::string_view text,
-                                         std::string_view source_name = "config");
+                                         std::string_view source_name = "config",
+                                         std::map<std::string, std::string>* where = nullptr);
 
 // ---- the record of a run (run.toml, summary.json "resolved") ---------------------------------
 

@@ -8,6 +8,7 @@
 
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/limits.hpp"
 #include "sphdrp/dispersion/stencil.hpp"
 #include "sphdrp/kernels/kernel.hpp"
 
@@ -110,8 +111,7 @@ Json ResolvedOperator::fields() const {
 }
 
 void check_values(const OperatorRequest& req) {
-  if (req.q && (!std::isfinite(*req.q) || !(*req.q > 0.0)))
-    throw invalid_input("q", fmt::format("{} must be finite and > 0", *req.q));
+  if (req.q) require_q("q", *req.q);
   if (req.dim && (*req.dim < 1 || *req.dim > 3))
     throw invalid_input("dim", fmt::format("{} is outside 1..3", *req.dim));
   check_angle("theta", req.theta_deg);
@@ -164,7 +164,7 @@ ResolvedOperator resolve(const OperatorRequest& req) {
     else
       throw invalid_input(
           "q", fmt::format("required for the built-in kernel '{}'; valid: finite q = h/dx > 0", kernel->name()));
-    require_finite_positive("q", q);
+    require_q("q", q);
     if (req.q && kernel->design_q() && differs_from_design(*req.q, *kernel->design_q()))
       r.q_warning =
           off_design_warning("q", fmt::format("{}", *req.q), fmt::format("{}", *kernel->design_q()), req.kernel);
@@ -658,9 +658,9 @@ const FieldTable<SweepRequest>& sweep_fields() {
           bind<R>(
               tol_option(), [](auto& r) -> auto& { return r.tol; }),
           bind<R>(
-              {.name = "q_min", .help = "first q", .range = "> 0"}, [](auto& r) -> auto& { return r.q_min; }),
+              {.name = "q_min", .help = "first q", .range = "in (0, 20]"}, [](auto& r) -> auto& { return r.q_min; }),
           bind<R>(
-              {.name = "q_max", .help = "last q", .range = "finite, >= `q_min` and <= 1000"},
+              {.name = "q_max", .help = "last q", .range = "finite, >= `q_min` and <= 20"},
               [](auto& r) -> auto& { return r.q_max; }),
           bind<R>(
               {.name = "q_step", .help = "q step; at most 1e7 points", .range = "> 0"},

@@ -14,6 +14,7 @@
 #include "sphdrp/api/document.hpp"
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/fields.hpp"
+#include "sphdrp/common/limits.hpp"
 #include "sphdrp/common/progress.hpp"
 #include "sphdrp/dispersion/deviating_point.hpp"
 #include "sphdrp/dispersion/sweep.hpp"
@@ -238,7 +239,7 @@ void add_operator_fields(std::vector<Field<Req>>& out, bool with_stencil = true,
   out.push_back(bind<Req>(
       {.name = "q",
        .help = "q = h/dx; required for built-in kernels, default for a kernel file: its design q",
-       .range = "> 0",
+       .range = q_range,
        .excludes = not_with_stencil,
        .default_note = "a kernel file's design q"},
       [](auto& r) -> auto& { return r.op.q; }));

@@ -44,7 +44,7 @@ const FieldTable<DesignOptions>& design_fields() {
     add(
         {.name = "q",
          .help = "design q = h/dx",
-         .range = "in (0, R]",
+         .range = "in [R/1000, R]",
          .default_note = "R/2 (support factor kappa = 2)"},
         [](auto& r) -> auto& { return r.q; });
     add(
@@ -74,7 +74,7 @@ const FieldTable<DesignOptions>& design_fields() {
          .choices = {"abs", "phase"}},
         [](auto& r) -> auto& { return r.criterion; });
     add(
-        {.name = "tol", .help = "tolerance of the criterion", .range = "in (0, 1)"},
+        {.name = "tol", .help = "tolerance of the criterion", .range = "in [1e-12, 1)"},
         [](auto& r) -> auto& { return r.tol; });
     add(
         {.name = "form",
@@ -99,7 +99,7 @@ const FieldTable<DesignOptions>& design_fields() {
     add(
         {.name = "max_symbol_norm",
          .help = "require max |Ghat| dx <= L over the Brillouin zone (sampled)",
-         .range = "> 0",
+         .range = "in [1e-6, 1e6]",
          .default_note = "no bound"},
         [](auto& r) -> auto& { return r.max_symbol_norm; });
     add(
@@ -176,8 +176,9 @@ design::DesignRequest design_request(const DesignOptions& o, const std::string& 
   }
   require_finite_positive("radius", o.radius);
   r.radius = o.radius;
-  if (o.q && (!std::isfinite(*o.q) || !(*o.q > 0.0)))
-    throw invalid_input("q", fmt::format("{} must be finite and > 0", *o.q));
+  // From R/1000 (a support of 1000 h): a subnormal q makes the support R/q infinite.
+  if (o.q && (!std::isfinite(*o.q) || !(*o.q >= o.radius / 1000.0)))
+    throw invalid_input("q", fmt::format("{} must be finite and in [R/1000, R] (R = `radius` {})", *o.q, o.radius));
   r.q = o.q;
   if (o.directions && (*o.directions < 1 || *o.directions > 91))
     throw invalid_input("directions", fmt::format("{} is outside 1..91", *o.directions));
@@ -185,7 +186,8 @@ design::DesignRequest design_request(const DesignOptions& o, const std::string& 
   r.objective = design::parse_objective(o.objective);
   if (o.eta != "sweep") r.eta = parse_eta(o.eta);
   r.criterion = parse_criterion(o.criterion);
-  require_finite_positive("tol", o.tol);
+  // The documented range, from 1e-12: a subnormal tolerance makes the objective infinite.
+  if (!(o.tol >= 1e-12) || !(o.tol < 1.0)) throw invalid_input("tol", fmt::format("{} must be in [1e-12, 1)", o.tol));
   r.tol = o.tol;
   r.form = parse_form(o.form);
   if (o.robust_q && (!std::isfinite(*o.robust_q) || !(*o.robust_q > 0.0)))
@@ -193,8 +195,9 @@ design::DesignRequest design_request(const DesignOptions& o, const std::string& 
   r.robust_q = o.robust_q;
   r.consistency = !o.no_consistency;
   r.nonneg = o.nonneg;
-  if (o.max_symbol_norm && (!std::isfinite(*o.max_symbol_norm) || !(*o.max_symbol_norm > 0.0)))
-    throw invalid_input("max_symbol_norm", fmt::format("{} must be finite and > 0", *o.max_symbol_norm));
+  if (o.max_symbol_norm &&
+      (!std::isfinite(*o.max_symbol_norm) || !(*o.max_symbol_norm >= 1e-6) || !(*o.max_symbol_norm <= 1e6)))
+    throw invalid_input("max_symbol_norm", fmt::format("{} must be finite and in [1e-6, 1e6]", *o.max_symbol_norm));
   r.max_symbol_norm = o.max_symbol_norm;
   if (o.integrator && !o.integrator->empty()) r.integrator = parse_integrator(*o.integrator);
   r.cfl = o.cfl;

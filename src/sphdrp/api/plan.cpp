@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
 #include "sphdrp/api/analysis.hpp"
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/limits.hpp"
 #include "sphdrp/plan/planner.hpp"
 #include "sphdrp/plan/validation.hpp"
 
@@ -162,7 +164,12 @@ std::vector<plan::KernelChoice> kernel_choices(const PlanRequest& req, const Lat
     std::sort(files.begin(), files.end());
     if (names.empty()) names = {"cubic", "quintic", "wendland_c2"};
     for (const std::string& f : files) {
-      const auto design = resolve_kernel(f).design_lattice();
+      std::optional<std::string> design;
+      try {  // a bad file of the directory is --kernel-dir's
+        design = resolve_kernel(f).design_lattice();
+      } catch (const invalid_input& e) {
+        throw invalid_input("kernel_dir", e.detail());
+      }
       if (design && *design != lattice.name())
         skipped.push_back(
             {f, fmt::format("designed for the {} lattice; the plan's lattice is {}", *design, lattice.name())});
@@ -220,7 +227,7 @@ void validate(const PlanRequest& req) {
   if (req.distance) require_finite_positive("distance", *req.distance);
   if (req.max_phase_error) require_finite_positive("max_phase_error", *req.max_phase_error);
   if (req.dim) check_integer("dim", *req.dim, 1, 3);
-  for (double q : req.q) require_finite_positive("q", q);
+  for (double q : req.q) require_q("q", q);
   if (req.correction != "both" && req.correction != "none" && req.correction != "first-moment")
     throw invalid_input("correction", fmt::format("unknown '{}'; valid: none, first-moment, both", req.correction));
   for (const std::string& i : req.integrators)
@@ -231,8 +238,8 @@ void validate(const PlanRequest& req) {
   require_finite_positive("depth", req.depth);
   if (req.time_span) require_finite_positive("time_span", *req.time_span);
   if (req.max_cfl_fraction &&
-      (!std::isfinite(*req.max_cfl_fraction) || !(*req.max_cfl_fraction > 0.0) || !(*req.max_cfl_fraction <= 1.0)))
-    throw invalid_input("max_cfl_fraction", fmt::format("{} must be finite and in (0, 1]", *req.max_cfl_fraction));
+      (!std::isfinite(*req.max_cfl_fraction) || !(*req.max_cfl_fraction >= 1e-6) || !(*req.max_cfl_fraction <= 1.0)))
+    throw invalid_input("max_cfl_fraction", fmt::format("{} must be finite and in [1e-6, 1]", *req.max_cfl_fraction));
   if (req.samples) check_integer("samples", *req.samples, 2, 100000);
   if (req.cost_t_particle && (!std::isfinite(*req.cost_t_particle) || *req.cost_t_particle < 0.0))
     throw invalid_input("cost_t_particle", fmt::format("{} must be finite and >= 0", *req.cost_t_particle));
@@ -355,12 +362,19 @@ const FieldTable<PlanRequest>& plan_fields() {
                     {}};
     auto add = [&](FieldInfo info, auto member) { t.fields.push_back(bind<R>(std::move(info), member)); };
     add(
-        {.name = "fmax", .help = "highest frequency of interest (Hz)", .range = "> 0", .default_note = "required"},
+        {.name = "fmax",
+         .help = "highest frequency of interest (Hz)",
+         .range = "finite, in [1e-12, 1e12]",
+         .default_note = "required"},
         [](auto& r) -> auto& { return r.fmax; });
     add(
-        {.name = "c0", .help = "sound speed (m/s)", .range = "> 0"}, [](auto& r) -> auto& { return r.c0; });
+        {.name = "c0", .help = "sound speed (m/s)", .range = "finite, in [1e-12, 1e12]"},
+        [](auto& r) -> auto& { return r.c0; });
     add(
-        {.name = "distance", .help = "propagation distance (m)", .range = "> 0", .default_note = "required"},
+        {.name = "distance",
+         .help = "propagation distance (m)",
+         .range = "finite, in [1e-12, 1e12]",
+         .default_note = "required"},
         [](auto& r) -> auto& { return r.distance; });
     add(
         {.name = "max_phase_error",
@@ -390,7 +404,7 @@ const FieldTable<PlanRequest>& plan_fields() {
     add(
         {.name = "q",
          .help = "q values for the built-in kernels, comma-separated",
-         .range = "each finite > 0",
+         .range = "each finite, in (0, 20]",
          .default_note = "0.6, 0.65, ..., 2.5"},
         [](auto& r) -> auto& { return r.q; });
     add(
@@ -404,13 +418,13 @@ const FieldTable<PlanRequest>& plan_fields() {
     add(
         {.name = "cfl_fractions",
          .help = "CFL numbers as fractions of the exact limit (comma-separated)",
-         .range = "each in (0, 1]",
+         .range = "each in [1e-6, 1]",
          .default_note = "the planner's grid (planner.hpp)"},
         [](auto& r) -> auto& { return r.cfl_fractions; });
     add(
         {.name = "max_cfl_fraction",
          .help = "largest C/C_max the refinement may use",
-         .range = "in (0, 1]",
+         .range = "in [1e-6, 1]",
          .default_note = "the planner's"},
         [](auto& r) -> auto& { return r.max_cfl_fraction; });
     add(
@@ -423,14 +437,15 @@ const FieldTable<PlanRequest>& plan_fields() {
     add(
         {.name = "length",
          .help = "domain length along the propagation (m)",
-         .range = "> 0",
+         .range = "finite, in [1e-12, 1e12]",
          .default_note = "`distance`"},
         [](auto& r) -> auto& { return r.length; });
     add(
-        {.name = "width", .help = "domain width (m; 2D, 3D)", .range = "> 0"},
+        {.name = "width", .help = "domain width (m; 2D, 3D)", .range = "finite, in [1e-12, 1e12]"},
         [](auto& r) -> auto& { return r.width; });
     add(
-        {.name = "depth", .help = "domain depth (m; 3D)", .range = "> 0"}, [](auto& r) -> auto& { return r.depth; });
+        {.name = "depth", .help = "domain depth (m; 3D)", .range = "finite, in [1e-12, 1e12]"},
+        [](auto& r) -> auto& { return r.depth; });
     add(
         {.name = "walls",
          .help = "2D square lattice: the duct's mirror walls at y = 0 and `width` (--no-walls: none; the cost model "
@@ -440,7 +455,10 @@ const FieldTable<PlanRequest>& plan_fields() {
          .negated = true},
         [](auto& r) -> auto& { return r.walls; });
     add(
-        {.name = "time_span", .help = "simulated time (s)", .range = "> 0", .default_note = "distance / c0"},
+        {.name = "time_span",
+         .help = "simulated time (s)",
+         .range = "finite, in [1e-12, 1e12]",
+         .default_note = "distance / c0"},
         [](auto& r) -> auto& { return r.time_span; });
     t.fields.push_back(custom<R>(
         {.name = "direction",
@@ -459,7 +477,7 @@ const FieldTable<PlanRequest>& plan_fields() {
           return Json::array({r.direction[0], r.direction[1], r.direction[2]});
         }));
     add(
-        {.name = "kdx_min", .help = "smallest k_max dx enumerated", .range = "in (0, pi)", .default_note = "0.01"},
+        {.name = "kdx_min", .help = "smallest k_max dx enumerated", .range = "in [1e-6, pi)", .default_note = "0.01"},
         [](auto& r) -> auto& { return r.kdx_min; });
     add(
         {.name = "samples",

@@ -7,6 +7,7 @@
 
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/limits.hpp"
 #include "sphdrp/dispersion/fully_discrete.hpp"
 #include "sphdrp/dispersion/sweep.hpp"
 
@@ -165,17 +166,23 @@ void validate(const StabilityRequest& req) {
   check_values(req.op);
   if (req.integrator != "all" && req.integrator != "leapfrog" && req.integrator != "rk4")
     throw invalid_input("integrator", fmt::format("unknown '{}'; valid: leapfrog, rk4, all", req.integrator));
-  for (double c : req.cfl) require_finite_positive("cfl", c);
+  // Bounded, so that a CFL number (a fraction times the limit) is finite and the amplification
+  // |g|^steps stays a number: 100 is far past any integrator's limit (leapfrog 2, RK4 2.83).
+  auto in_range = [](const char* name, double v) {
+    if (!std::isfinite(v) || !(v > 0.0) || v > 100.0)
+      throw invalid_input(name, fmt::format("{} must be finite and in (0, 100]", v));
+  };
+  for (double c : req.cfl) in_range("cfl", c);
   if (req.cfl_fraction)
-    for (double f : *req.cfl_fraction) require_finite_positive("cfl_fraction", f);
+    for (double f : *req.cfl_fraction) in_range("cfl_fraction", f);
   for (double x : req.kdx)
     if (!(x > 0.0) || !(x <= pi + 1e-12)) throw invalid_input("kdx", fmt::format("{} must be in (0, pi]", x));
   if (req.n && (*req.n < 1 || *req.n > 1000000))
     throw invalid_input("n", fmt::format("{} is outside 1..1000000", *req.n));
   if (req.kdx_max && (!std::isfinite(*req.kdx_max) || !(*req.kdx_max > 0.0) || !(*req.kdx_max <= pi)))
     throw invalid_input("kdx_max", fmt::format("{} must be finite and in (0, pi]", *req.kdx_max));
-  if (req.q_min) require_finite_positive("q_min", *req.q_min);
-  if (req.q_max) require_finite_positive("q_max", *req.q_max);
+  if (req.q_min) require_q("q_min", *req.q_min);
+  if (req.q_max) require_q("q_max", *req.q_max);
   if (req.q_step) require_finite_positive("q_step", *req.q_step);
   if (req.c0) require_finite_positive("c0", *req.c0);
   if (req.dx) require_finite_positive("dx", *req.dx);
@@ -222,14 +229,14 @@ const FieldTable<StabilityRequest>& stability_fields() {
     add(
         {.name = "cfl",
          .help = "CFL numbers c0 dt/dx of the dispersion table (comma-separated)",
-         .range = "each finite > 0",
+         .range = "each finite, in (0, 100]",
          .excludes = {"cfl_fraction"},
          .default_note = "`cfl_fraction` of each limit"},
         [](auto& r) -> auto& { return r.cfl; });
     add(
         {.name = "cfl_fraction",
          .help = "fractions of each integrator's C_max (comma-separated; > 1 shows the growth)",
-         .range = "each finite > 0",
+         .range = "each finite, in (0, 100]",
          .default_note = "0.5"},
         [](auto& r) -> auto& { return r.cfl_fraction; });
     add(

@@ -26,7 +26,7 @@ Vec3 GradientOperator::weight_sum() const {
 
 GradientOperator sph_gradient(const Kernel& kernel, double q, const Lattice& lattice,
                               const std::vector<Offset>* neighbours) {
-  require_finite_positive("q", q);
+  require_finite_positive("q", q);  // the front ends cap q (require_q); the library takes any
   const int dim = lattice.dim();
   if (!kernel.supports_dim(dim))
     throw invalid_input("kernel", fmt::format("'{}' is not defined in {}D", kernel.name(), dim));

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/limits.hpp"
 #include "sphdrp/common/progress.hpp"
 
 namespace sphdrp {
@@ -105,8 +106,10 @@ std::vector<double> axis_coefficients(const AxisSeries& a, const Kernel& kernel,
 
 std::vector<double> sweep_grid(double q_min, double q_max, double q_step) {
   require_finite_positive("q_min", q_min);
+  require_q("q_min", q_min);
   if (!std::isfinite(q_max) || !(q_max >= q_min))
     throw invalid_input("q_max", fmt::format("{} must be finite and >= `q_min` {}", q_max, q_min));
+  require_q("q_max", q_max);
   require_finite_positive("q_step", q_step);
   const double count = std::floor((q_max - q_min) / q_step + 1e-9) + 1.0;
   if (count > 1e7)
@@ -114,7 +117,6 @@ std::vector<double> sweep_grid(double q_min, double q_max, double q_step) {
         "q_step",
         fmt::format("the sweep has {:.0f} points; at most 1e7 are allowed (raise `q_step` or narrow the range)",
                     count));
-  if (q_max > 1000.0) throw invalid_input("q_max", fmt::format("{} exceeds 1000", q_max));
   std::vector<double> qs(static_cast<std::size_t>(count));
   for (std::size_t i = 0; i < qs.size(); ++i) qs[i] = q_min + static_cast<double>(i) * q_step;
   return qs;

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/limits.hpp"
 #include "sphdrp/lattice/lattice.hpp"
 
 namespace sphdrp {
@@ -237,9 +238,38 @@ json numbers_json(const std::vector<double>& v) {
   return a;
 }
 
+/// Refuses, before parsing, JSON nested deeper than a kernel file is (4 levels; at most 32 are
+/// read): 8 MiB of '[' would otherwise take 10 s and 330 MB to parse into nothing.
+void check_nesting(const std::string& text, const std::string& origin) {
+  constexpr int max_depth = 32;
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (const char ch : text) {
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (ch == '\\')
+        escaped = true;
+      else if (ch == '"')
+        in_string = false;
+      continue;
+    }
+    if (ch == '"') {
+      in_string = true;
+    } else if (ch == '[' || ch == '{') {
+      if (++depth > max_depth)
+        throw invalid_input(
+            "kernel", fmt::format("{}: (file): nested deeper than {} levels; not a kernel file", origin, max_depth));
+    } else if (ch == ']' || ch == '}') {
+      --depth;
+    }
+  }
+}
+
 }  // namespace
 
 KernelFile parse_kernel_file(const std::string& text, const std::string& origin) {
+  check_nesting(text, origin);
   json j;
   try {
     j = json::parse(text);
@@ -253,18 +283,9 @@ KernelFile parse_kernel_file(const std::string& text, const std::string& origin)
 
 KernelFile read_kernel_file(const std::filesystem::path& path) {
   // Only a regular file of sane size is read: a FIFO would block forever, /dev/zero never end.
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-    throw invalid_input("kernel", fmt::format("{}: (file): not a regular file", path.string()));
-  constexpr std::uintmax_t max_bytes = 16u << 20;  // shipped kernel files are about 10 kB
-  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > max_bytes)
-    throw invalid_input("kernel",
-                        fmt::format("{}: (file): {} bytes; a kernel file has at most 16 MiB", path.string(), size));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw invalid_input("kernel", fmt::format("{}: (file): cannot be opened for reading", path.string()));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_kernel_file(ss.str(), path.string());
+  return parse_kernel_file(
+      read_input_file("kernel", path.string(), max_kernel_file_bytes, fmt::format("{}: (file): ", path.string())),
+      path.string());
 }
 
 std::string to_json(const KernelFile& f) {

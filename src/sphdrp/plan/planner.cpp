@@ -8,6 +8,7 @@
 
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/limits.hpp"
 #include "sphdrp/plan/diagnosis.hpp"
 #include "sphdrp/plan/enumeration.hpp"
 #include "sphdrp/plan/pareto.hpp"
@@ -32,25 +33,36 @@ std::vector<double> default_q_grid(const Kernel& k) {
 int dim_of(LatticeKind k) { return Lattice(k).dim(); }
 
 void validate(const PlanOptions& opt) {
-  require(std::isfinite(opt.kdx_min) && opt.kdx_min > 0 && opt.kdx_min < pi, "kdx_min", opt.kdx_min, "in (0, pi)");
-  for (double f : opt.cfl_fractions) require(std::isfinite(f) && f > 0 && f <= 1, "cfl_fractions", f, "in (0, 1]");
-  require(std::isfinite(opt.max_cfl_fraction) && opt.max_cfl_fraction > 0 && opt.max_cfl_fraction <= 1,
-          "max_cfl_fraction", opt.max_cfl_fraction, "in (0, 1]");
+  // From 1e-6: the error model's samples are geometric from kdx_min / 10 (a subnormal kdx_min
+  // would make them NaN).
+  require(std::isfinite(opt.kdx_min) && opt.kdx_min >= 1e-6 && opt.kdx_min < pi, "kdx_min", opt.kdx_min,
+          "in [1e-6, pi)");
+  // From 1e-6 (a million times smaller steps than the limit's): a subnormal fraction would make
+  // dt 0 and the step count infinite.
+  for (double f : opt.cfl_fractions)
+    require(std::isfinite(f) && f >= 1e-6 && f <= 1, "cfl_fractions", f, "in [1e-6, 1]");
+  require(std::isfinite(opt.max_cfl_fraction) && opt.max_cfl_fraction >= 1e-6 && opt.max_cfl_fraction <= 1,
+          "max_cfl_fraction", opt.max_cfl_fraction, "in [1e-6, 1]");
   if (opt.integrators.empty()) throw invalid_input("integrators", "at least one integrator");
 }
 
 }  // namespace
 
 void Problem::validate() const {
-  require(std::isfinite(fmax) && fmax > 0, "fmax", fmax, "finite and > 0 (Hz)");
-  require(std::isfinite(c0) && c0 > 0, "c0", c0, "finite and > 0 (m/s)");
-  require(std::isfinite(distance) && distance > 0, "distance", distance, "finite and > 0 (m)");
+  // The scales are bounded (limits.hpp), so that every derived quantity (k_max = 2 pi fmax / c0,
+  // dx, particles, steps, wall time) is a finite number, not inf or NaN reported against
+  // another option.
+  auto scale = [](double v) { return std::isfinite(v) && v >= min_physical_scale && v <= max_physical_scale; };
+  require(scale(fmax), "fmax", fmax, "finite and in [1e-12, 1e12] (Hz)");
+  require(scale(c0), "c0", c0, "finite and in [1e-12, 1e12] (m/s)");
+  require(scale(distance), "distance", distance, "finite and in [1e-12, 1e12] (m)");
   require(std::isfinite(max_phase_error) && max_phase_error > 0, "max_phase_error", max_phase_error,
           "finite and > 0 (rad)");
-  require(std::isfinite(length) && length >= 0, "length", length, "finite and >= 0 (m; 0: the distance)");
-  require(std::isfinite(width) && width > 0, "width", width, "finite and > 0 (m)");
-  require(std::isfinite(depth) && depth > 0, "depth", depth, "finite and > 0 (m)");
-  require(std::isfinite(time_span) && time_span >= 0, "time_span", time_span, "finite and >= 0 (s; 0: distance / c0)");
+  require(length == 0 || scale(length), "length", length, "finite and in [1e-12, 1e12] (m; 0: the distance)");
+  require(scale(width), "width", width, "finite and in [1e-12, 1e12] (m)");
+  require(scale(depth), "depth", depth, "finite and in [1e-12, 1e12] (m)");
+  require(time_span == 0 || scale(time_span), "time_span", time_span,
+          "finite and in [1e-12, 1e12] (s; 0: distance / c0)");
 }
 
 double Problem::k_max() const { return two_pi * fmax / c0; }
