@@ -66,7 +66,12 @@ void add_output_options(CLI::App& sub, OutputOptions& o) {
       ->capture_default_str();
   sub.add_option("--out", o.out,
                  "write to FILE (atomically: a temporary file in the same directory, then rename; "
-                 "nothing is left on error); default: stdout");
+                 "nothing is left on error); not a symbolic link, FIFO or device; default: stdout")
+      ->check(CLI::Validator(
+          [](const std::string& value) {
+            return value.empty() ? std::string("must not be empty (omit --out for standard output)") : std::string();
+          },
+          "FILE"));
 }
 
 void emit(const api::Document& doc, const OutputOptions& o) {
@@ -80,7 +85,17 @@ void refuse_input_as_output(const Given& given, const std::string& out) {
   std::error_code ec;
   if (!fs::exists(out, ec)) return;
   auto check = [&](const std::string& name, const std::string& value) {
-    if (value.empty() || !fs::is_regular_file(value, ec)) return;
+    if (value.empty()) return;
+    // An existing file in a directory of inputs (--kernel-dir) is one of its inputs.
+    if (fs::is_directory(value, ec)) {
+      const fs::path parent = fs::path(out).parent_path().empty() ? fs::path(".") : fs::path(out).parent_path();
+      if (fs::equivalent(value, parent, ec) && !ec && fs::path(out).extension() == ".json")
+        throw invalid_input("out", fmt::format("'{}' is a kernel file of the directory given as `{}`; writing it "
+                                               "would replace an input (give another file name)",
+                                               out, name));
+      return;
+    }
+    if (!fs::is_regular_file(value, ec)) return;
     if (fs::equivalent(value, out, ec) && !ec)
       throw invalid_input("out", fmt::format("'{}' is the file given as `{}`; writing it would replace the input "
                                              "(give another file name)",

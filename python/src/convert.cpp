@@ -147,7 +147,7 @@ Value to_value(const FieldInfo& f, const py::handle& o, const std::string& funct
         while (start <= s.size()) {
           const std::size_t comma = s.find(',', start);
           const std::string item = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-          if (!item.empty()) out.push_back(item);
+          out.push_back(item);  // an empty item is kept (and refused), as on the command line
           if (comma == std::string::npos) break;
           start = comma + 1;
         }

@@ -343,7 +343,7 @@ TEST(FileOut, AnInputFileOrAFifoIsNotReplaced) {
   fs::create_symlink("/dev/null", to_null);
   const CliRun n = cli(fmt::format("kstar --kernel cubic --q 1.02 --out '{}'", to_null.string()), tmp);
   EXPECT_EQ(n.status, 2);
-  EXPECT_TRUE(StartsWith(n.err, fmt::format("sphdrp kstar: --out: '{}' is a character device", to_null.string())))
+  EXPECT_TRUE(StartsWith(n.err, fmt::format("sphdrp kstar: --out: '{}' is a symbolic link", to_null.string())))
       << n.err;
   EXPECT_TRUE(fs::is_symlink(to_null));
   EXPECT_EQ(fs::read_symlink(to_null), "/dev/null");

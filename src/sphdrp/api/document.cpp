@@ -149,7 +149,27 @@ void write_json(const Json& v, int indent, std::string& out) {
   out += "\n" + pad + "}";
 }
 
-std::string one_line(const Json& v) { return v.is_string() ? v.get<std::string>() : inline_json(v); }
+/// A metadata value on one "# " line: a string's control characters escaped (\n, \r, \t,
+/// \xNN), so that a newline in a kernel file's name or a path cannot end the line and start a
+/// row of the table.
+std::string one_line(const Json& v) {
+  if (!v.is_string()) return inline_json(v);
+  std::string out;
+  for (const char ch : v.get<std::string>()) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '\n')
+      out += "\\n";
+    else if (ch == '\r')
+      out += "\\r";
+    else if (ch == '\t')
+      out += "\\t";
+    else if (u < 0x20 || u == 0x7f)
+      out += fmt::format("\\x{:02x}", u);
+    else
+      out += ch;
+  }
+  return out;
+}
 
 void comment_lines(const std::string& prefix, const Json& obj, std::string& out) {
   for (auto it = obj.begin(); it != obj.end(); ++it) {
@@ -177,7 +197,7 @@ std::string csv_cell(const Json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) {
     const std::string s = v.get<std::string>();
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
     std::string q = "\"";
     for (char ch : s) {
       if (ch == '"') q += '"';

@@ -109,6 +109,12 @@ void check_output_file(const std::string& path) {
     throw invalid_input("out", fmt::format("directory '{}' does not exist", dir.string()));
   if (fs::is_directory(target, ec))
     throw invalid_input("out", fmt::format("'{}' is a directory; give a file name", path));
+  // Renaming over a symbolic link replaces the link (not its target) by a regular file: refuse
+  // it, dangling or not, instead of destroying it.
+  if (fs::is_symlink(fs::symlink_status(target, ec)))
+    throw invalid_input("out", fmt::format("'{}' is a symbolic link; it is not replaced (give the file itself, or "
+                                           "another name)",
+                                           path));
   // Renaming over a FIFO or a device (or a link to one) would replace it by a regular file:
   // refuse instead (the output is for files; omit `out` for standard output).
   if (const fs::file_status st = fs::status(target, ec); fs::exists(st) && !fs::is_regular_file(st))

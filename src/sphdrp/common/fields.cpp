@@ -49,6 +49,11 @@ double to_real(const Value& v, const FieldInfo& f) {
 
 std::string to_text(const Value& v, const FieldInfo& f) {
   if (const auto* s = std::get_if<std::string>(&v)) {
+    // An empty name or path given is never meant (`out ''` would be standard output or the
+    // current directory, `kernel ''` no kernel): refused, here for every text field and item.
+    if (s->empty())
+      throw invalid_input(f.name, f.range.empty() ? std::string("must not be empty")
+                                                  : fmt::format("must not be empty; valid: {}", f.range));
     if (!f.choices.empty()) {
       bool known = false;
       for (const auto& c : f.choices) known = known || c == *s;
@@ -87,10 +92,7 @@ std::vector<std::string> to_texts(const Value& v, const FieldInfo& f) {
     out = {*s};
   else
     wrong_type(f, "a list of strings");
-  if (!f.choices.empty()) {
-    FieldInfo one = f;
-    for (const auto& s : out) (void)to_text(Value(s), one);
-  }
+  for (const auto& s : out) (void)to_text(Value(s), f);  // each a valid name, none empty
   return out;
 }
 

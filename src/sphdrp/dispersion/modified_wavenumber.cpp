@@ -42,7 +42,9 @@ std::string to_string(SymbolForm f) { return f == SymbolForm::directional ? "dir
 Vec3 direction_vector(double theta_deg, double elevation_deg) {
   if (!std::isfinite(theta_deg)) throw invalid_input("theta", "must be a finite angle in degrees");
   if (!std::isfinite(elevation_deg)) throw invalid_input("elevation", "must be a finite angle in degrees");
-  const double t = theta_deg * pi / 180.0, e = elevation_deg * pi / 180.0;
+  // Reduced to one turn first (exactly: fmod is exact), so that a huge finite angle is that
+  // direction, not an overflow to inf in the conversion to radians and a NaN vector.
+  const double t = std::fmod(theta_deg, 360.0) * pi / 180.0, e = std::fmod(elevation_deg, 360.0) * pi / 180.0;
   Vec3 v{std::cos(e) * std::cos(t), std::cos(e) * std::sin(t), std::sin(e)};
   // Snap round-off so that axis directions give exact integer projections.
   for (double& c : v)

@@ -165,7 +165,7 @@ double Kernel::sigma(int dim) const {
 }
 
 double Kernel::value(double r, double h, int dim) const {
-  if (!(h > 0.0)) throw invalid_input("", fmt::format("h: {} must be > 0", h));
+  if (!(h > 0.0) || !std::isfinite(h)) throw invalid_input("", fmt::format("h: {} must be finite and > 0", h));
   // Zero at and beyond kappa h exactly as the neighbour search sees it (r / h can round to
   // just below kappa at r = kappa h, which matters for the truncated Gaussian).
   const double s = sigma(dim);  // validates dim first
@@ -174,7 +174,7 @@ double Kernel::value(double r, double h, int dim) const {
 }
 
 double Kernel::derivative(double r, double h, int dim) const {
-  if (!(h > 0.0)) throw invalid_input("", fmt::format("h: {} must be > 0", h));
+  if (!(h > 0.0) || !std::isfinite(h)) throw invalid_input("", fmt::format("h: {} must be finite and > 0", h));
   const double s = sigma(dim);
   if (std::abs(r) >= support_radius(h)) return 0.0;  // see value()
   return s / std::pow(h, dim + 1) * shape_->dwdq(std::abs(r) / h, dim);
