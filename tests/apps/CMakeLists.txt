@@ -16,5 +16,6 @@ if(TARGET sphdrp_cli_tests)
     fields_test.cpp
     kernel_design_test.cpp
     progress_cli_test.cpp
+    hostile_test.cpp
   )
 endif()
