@@ -93,7 +93,7 @@ std::string with_option(const std::vector<std::string>& base, const std::string&
   return args + " " + option + " " + quote(value);
 }
 
-std::vector<std::string> lines_of(const std::string& text) {
+std::vector<std::string> hostile_lines(const std::string& text) {
   std::vector<std::string> out;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);)
@@ -139,7 +139,7 @@ TEST(HostileBattery, EveryNumericOptionRefusesByNameOrRuns) {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const Case& k = cases[i];
     const CliRun& r = runs[i];
-    const std::vector<std::string> err = lines_of(r.err);
+    const std::vector<std::string> err = hostile_lines(r.err);
     const std::string what = "sphdrp " + k.args + "\n  exit " + std::to_string(r.status) + ", stderr: " + r.err;
     if (r.status == 0 && !k.must_refuse) continue;  // a valid value, run
     EXPECT_EQ(r.status, 2) << what;
@@ -176,7 +176,7 @@ TEST(HostileSizes, WhatCannotFitIsRefusedQuicklyByName) {
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_LT(seconds, 3.0) << args;
     EXPECT_NE(r.err.find(": " + option + ":"), std::string::npos) << args << ": " << r.err;
-    EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+    EXPECT_EQ(hostile_lines(r.err).size(), 1u) << r.err;
     EXPECT_FALSE(fs::exists(dir.path / "d")) << args;
   }
 }
@@ -258,7 +258,7 @@ TEST(HostileFiles, AHugeKernelFileIsRefusedUnread) {
   }
   const CliRun n = run_limited("kstar --kernel " + quote(nested.string()));
   EXPECT_EQ(n.status, 2) << n.err;
-  EXPECT_EQ(lines_of(n.err).size(), 1u);
+  EXPECT_EQ(hostile_lines(n.err).size(), 1u);
 }
 
 // ---- --out: never a link, device, FIFO or input; --overwrite never deletes an input --------
@@ -341,7 +341,7 @@ TEST(HostileOutput, AFullDiskOnStandardOutputIsAnErrorForEveryCommand) {
         sphdrp::test::run_shell("timeout 30 '" + std::string(SPHDRP_CLI) + "' " + args + " > /dev/full", false);
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find("cannot write to standard output"), std::string::npos) << args << ": " << r.err;
-    EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+    EXPECT_EQ(hostile_lines(r.err).size(), 1u) << r.err;
   }
 }
 

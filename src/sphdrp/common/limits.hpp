@@ -11,7 +11,7 @@ namespace sphdrp {
 
 /// The largest q = h/dx of an SPH operator (curve, kstar, sweep, stability, plan, duct). In 3D a
 /// support of kappa q dx holds about 4/3 pi (kappa q)^3 neighbours: at q = 20 the Gaussian's
-/// (kappa = 3) 905,000, 98 MB and 3 s for a kstar; q = 100 would need 2.6 GB.
+/// (kappa = 3) 905,000, 98 MB and 2.8 s for a kstar; q = 100 took 2.6 GB in the battery.
 inline constexpr double max_q = 20.0;
 /// max_q in words, for the field tables' ranges.
 inline constexpr const char* q_range = "finite, in (0, 20]";
@@ -22,8 +22,8 @@ inline constexpr double max_run_bytes_cap = 8.0 * 1024 * 1024 * 1024;
 /// The most probes of a duct run (each records a row per step).
 inline constexpr int max_probes = 100;
 
-/// The largest kernel file read (shipped ones are about 10 kB; 4 MiB of numbers parse in about
-/// 0.3 s and 70 MB): larger ones are refused unread.
+/// The largest kernel file read (shipped ones are about 10 kB; 4 MiB of numbers are refused
+/// after 1.1 s and 47 MB): larger ones are refused unread.
 inline constexpr std::size_t max_kernel_file_bytes = 4u << 20;
 /// The largest TOML config file read.
 inline constexpr std::size_t max_config_file_bytes = 1u << 20;
