@@ -4,6 +4,7 @@
 
 #include "sphdrp/common/progress.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,6 +82,28 @@ TEST(Progress, AQuickRunStaysSilentToTheEnd) {
     r(ProgressTick{.done = d, .total = 100, .elapsed_s = 0.01 * static_cast<double>(d)});
   EXPECT_EQ(calls, 0);
   EXPECT_FALSE(r.any());
+}
+
+TEST(Progress, EachComputationThroughOneCallbackIsThrottledFromItsOwnStart) {
+  // plan: its candidates, then each --validate duct run, through the one CLI callback.
+  std::vector<std::string> passed;
+  ThrottledProgress r(sphdrp::plain_lines_throttle(),
+                      [&](const ProgressTick& t) { passed.push_back(fmt::format("{} {}", t.what, t.done)); });
+  auto run = [&](std::string_view what, long long total, double seconds) {
+    for (long long d = 1; d <= total; ++d)
+      r(ProgressTick{.what = what, .done = d, .total = total, .elapsed_s = seconds * static_cast<double>(d) / total});
+  };
+  run("plan", 100, 30.0);  // long: lines from 2 s on, the last one (done = 100) included
+  ASSERT_FALSE(passed.empty());
+  EXPECT_EQ(passed.back(), "plan 100");
+  const std::size_t after_plan = passed.size();
+  run("run 1/2", 100, 10.0);  // its own clock from 0: lines again from 2 s on, not after 32 s
+  ASSERT_GT(passed.size(), after_plan + 1);
+  EXPECT_EQ(passed[after_plan], "run 1/2 20");  // the first tick at 2 s and 5 % past the last
+  EXPECT_EQ(passed.back(), "run 1/2 100");
+  const std::size_t after_first = passed.size();
+  run("run 1/2", 100, 1.0);  // the same name, the count back at 1: a new, quick one, silent
+  EXPECT_EQ(passed.size(), after_first);
 }
 
 TEST(Progress, MeterCountsEveryThreadAndReportsFromItsOwn) {

@@ -49,15 +49,24 @@ ThrottledProgress::ThrottledProgress(ProgressThrottle throttle, ProgressCallback
     : throttle_(throttle), sink_(std::move(sink)) {}
 
 bool ThrottledProgress::operator()(const ProgressTick& t) {
+  // A new computation through the same callback (plan's candidates, then each --validate duct
+  // run): another `what`, or the count or the clock going back. Its ticks are throttled as
+  // its own, from its start.
+  if (t.what != what_ || t.done < last_done_ || t.elapsed_s < last_elapsed_) {
+    what_ = std::string(t.what);
+    phase_any_ = false;
+    last_elapsed_ = 0.0;
+    last_done_ = 0;
+  }
   const bool last = t.done >= t.total;
   bool pass = false;
   if (last)  // once: a meter's last advance and its finish() both say "all done"
-    pass = !(any_ && last_done_ >= t.total) && (any_ || t.elapsed_s >= throttle_.first_after_s);
+    pass = !(phase_any_ && last_done_ >= t.total) && (phase_any_ || t.elapsed_s >= throttle_.first_after_s);
   else
     pass = t.elapsed_s >= throttle_.first_after_s && t.elapsed_s - last_elapsed_ >= throttle_.min_interval_s &&
            static_cast<double>(t.done - last_done_) >= throttle_.min_fraction * static_cast<double>(t.total);
   if (!pass) return false;
-  any_ = true;
+  any_ = phase_any_ = true;
   last_elapsed_ = t.elapsed_s;
   last_done_ = t.done;
   if (sink_) sink_(with_rate(t));

@@ -72,7 +72,9 @@ struct ProgressThrottle {
 [[nodiscard]] ProgressThrottle terminal_throttle();
 
 /// Keeps the ticks its throttle allows, with rate and ETA, and passes them to `sink`. Not
-/// thread-safe: it is called from the meter's one reporting thread.
+/// thread-safe: it is called from the meter's one reporting thread. Several computations may
+/// report through one: a tick of another `what`, or whose count or elapsed time is below the
+/// last one's, starts a new computation, throttled from its own start.
 class ThrottledProgress {
  public:
   ThrottledProgress(ProgressThrottle throttle, ProgressCallback sink);
@@ -85,6 +87,8 @@ class ThrottledProgress {
   ProgressThrottle throttle_;
   ProgressCallback sink_;
   bool any_ = false;
+  bool phase_any_ = false;  ///< in the current computation
+  std::string what_;
   double last_elapsed_ = 0.0;
   long long last_done_ = 0;
 };
