@@ -200,7 +200,20 @@ TEST(ValidateOnDuct, CubicLeapfrogMeasuresTheExactModePhase) {
   pr.width = 0.08;
   const KernelChoice cubic{"cubic", builtin_kernel("cubic"), Correction::none, true, {1.02}};
   const Setting s = evaluate_setting(pr, cubic, 1.02, Integrator::leapfrog, 0.5, 0.02, CostModel{});
-  const ValidationRun v = validate_on_duct(pr, s, CostModel{}, 0.5);
+  // The run's progress: its steps up to the last, under the label it was given.
+  std::vector<sphdrp::ProgressTick> ticks;
+  const ValidationRun v = validate_on_duct(
+      pr, s, CostModel{}, 0.5, 2.0, [&](const sphdrp::ProgressTick& t) { ticks.push_back(t); }, "run 1/1");
+  ASSERT_FALSE(ticks.empty());
+  for (std::size_t i = 0; i < ticks.size(); ++i) {
+    EXPECT_EQ(ticks[i].what, "run 1/1");
+    EXPECT_EQ(static_cast<double>(ticks[i].total), v.steps);
+    if (i > 0) {
+      EXPECT_GT(ticks[i].done, ticks[i - 1].done);
+    }
+  }
+  EXPECT_EQ(static_cast<double>(ticks.back().done), v.steps);
+  EXPECT_DOUBLE_EQ(ticks.back().simulated_s, v.steps * s.dt);
   ASSERT_EQ(v.samples.size(), 48u);
   EXPECT_NEAR(v.probe_distance, 3.0, 0.02);
   for (const PhaseSample& p : v.samples) {

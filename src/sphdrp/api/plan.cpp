@@ -95,8 +95,12 @@ void validate_on_duct(const PlanRequest& req, const plan::PlanResult& r, const p
                        "within_targets"};
   doc.table.rows.clear();
   int within = 0;
-  for (const auto& [role, s] : chosen) {
-    const plan::ValidationRun v = plan::validate_on_duct(r.problem, s, cost);
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    const auto& [role, s] = chosen[i];
+    // Each run's progress on its own (a run's steps, its ETA), unless quiet.
+    const std::string label = fmt::format("plan --validate run {}/{} ({})", i + 1, chosen.size(), role);
+    const plan::ValidationRun v =
+        plan::validate_on_duct(r.problem, s, cost, 2.0, 2.0, req.quiet ? ProgressCallback{} : req.progress, label);
     const bool ok =
         v.error_ratio() <= 1.5 && v.error_ratio() >= 1 / 1.5 && v.wall_ratio() <= 2 && v.wall_ratio() >= 0.5;
     within += ok ? 1 : 0;

@@ -103,7 +103,8 @@ double validation_bandwidth(double fmax, double dt) {
   return std::min(nominal, std::sqrt((w_alias * w_alias - w_max * w_max) / (4.0 * std::log(1.0 / alias_ratio))));
 }
 
-ValidationRun validate_on_duct(const Problem& pr, const Setting& s, const CostModel& cost, double lead, double margin) {
+ValidationRun validate_on_duct(const Problem& pr, const Setting& s, const CostModel& cost, double lead, double margin,
+                               const ProgressCallback& progress, std::string_view label) {
   pr.validate();
   if (pr.lattice != LatticeKind::square)
     throw invalid_input("validate", "the duct solver runs on the 2D square lattice only");
@@ -161,7 +162,21 @@ ValidationRun validate_on_duct(const Problem& pr, const Setting& s, const CostMo
   c.probes = {{x1, 0.5 * pr.width}, {x2, 0.5 * pr.width}};
   c.t_end = t_end + s.dt;
   acoustics::DuctSolver solver(c);
-  const acoustics::RunResult run = acoustics::run(solver);
+  acoustics::RunCallbacks callbacks;
+  if (progress)
+    callbacks.progress = [&](long step, long total, double wall) {
+      ProgressTick t;
+      t.what = label;
+      t.unit = "steps";
+      t.done = step;
+      t.total = total;
+      t.elapsed_s = wall;
+      t.simulated_s = static_cast<double>(step) * c.dt;
+      t.work_per_unit = static_cast<double>(solver.scene().size());
+      t.work_unit = "particle-steps";
+      progress(t);
+    };
+  const acoustics::RunResult run = acoustics::run(solver, callbacks);
   if (run.probes.size() != 2) throw computation_error("`validate`: the duct run did not record two probes");
   if (!run.complete) throw computation_error(fmt::format("`validate`: the duct run stopped: {}", run.stopped_reason));
   const auto& p1 = run.probes[0];

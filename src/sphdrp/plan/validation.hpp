@@ -61,8 +61,10 @@
 #include <complex>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "sphdrp/common/progress.hpp"
 #include "sphdrp/plan/planner.hpp"
 
 namespace sphdrp::plan {
@@ -146,8 +148,11 @@ struct ValidationRun {
 
 /// Runs `setting` on the duct (see above). lead: distance from the inflow zone's edge to the
 /// first probe (m); margin: the smallest duct length beyond the second probe before the PML (m);
-/// it is lengthened when the windows need it.
+/// it is lengthened when the windows need it. progress (progress.hpp; empty: none): the duct
+/// run's steps, simulated time and particle-steps, as ticks whose `what` is `label`.
 [[nodiscard]] ValidationRun validate_on_duct(const Problem& problem, const Setting& setting, const CostModel& cost,
-                                             double lead = 2.0, double margin = 2.0);
+                                             double lead = 2.0, double margin = 2.0,
+                                             const ProgressCallback& progress = {},
+                                             std::string_view label = "validate");
 
 }  // namespace sphdrp::plan
