@@ -89,5 +89,6 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 finish consumer-and-python-tests "$python"
 pids=()
 # The CPU time (user + sys) of every part, from bash's `times` (children, all waited for now).
-cpu=$(times | awk 'NR == 2 { s = 0; for (i = 1; i <= 2; i++) { split($i, t, "m"); sub("s", "", t[2]); s += 60 * t[1] + t[2] } printf "%.0f", s }')
+times >"$logs/times"  # not in a pipeline: a subshell has no children of its own
+cpu=$(awk 'NR == 2 { s = 0; for (i = 1; i <= 2; i++) { split($i, t, "m"); sub("s", "", t[2]); s += 60 * t[1] + t[2] } printf "%.0f", s }' "$logs/times")
 stage "done, ${cpu} CPU s in all"

@@ -91,7 +91,10 @@ TEST(Progress, EachComputationThroughOneCallbackIsThrottledFromItsOwnStart) {
                       [&](const ProgressTick& t) { passed.push_back(fmt::format("{} {}", t.what, t.done)); });
   auto run = [&](std::string_view what, long long total, double seconds) {
     for (long long d = 1; d <= total; ++d)
-      r(ProgressTick{.what = what, .done = d, .total = total, .elapsed_s = seconds * static_cast<double>(d) / total});
+      r(ProgressTick{.what = what,
+                     .done = d,
+                     .total = total,
+                     .elapsed_s = seconds * static_cast<double>(d) / static_cast<double>(total)});
   };
   run("plan", 100, 30.0);  // long: lines from 2 s on, the last one (done = 100) included
   ASSERT_FALSE(passed.empty());

@@ -276,7 +276,12 @@ std::string render(const Document& doc, Format format) {
       for (std::size_t c = 0; c < doc.table.columns.size(); ++c) out += (c ? "," : "") + doc.table.columns[c];
       out += "\n";
       for (const auto& r : doc.table.rows) {
-        for (std::size_t c = 0; c < r.size(); ++c) out += (c ? "," : "") + csv_cell(r[c]);
+        for (std::size_t c = 0; c < r.size(); ++c) {
+          // Appended one after the other: `"," + csv_cell(...)` trips GCC 12's -Wrestrict
+          // false positive (a memcpy of 2^63 bytes it cannot rule out).
+          if (c) out += ',';
+          out += csv_cell(r[c]);
+        }
         out += "\n";
       }
       return out;
