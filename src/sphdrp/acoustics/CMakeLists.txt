@@ -3,6 +3,9 @@
 # prediction (FFTW) and the writers' text (summary JSON, probe CSV, VTU/PVD).
 add_library(sphdrp_acoustics
   duct_config.cpp
+  duct_fields.cpp
+  duct_config_file.cpp
+  duct_record.cpp
   duct_scene.cpp
   csr.cpp
   duct_operator.cpp
