@@ -36,9 +36,10 @@ std::vector<std::string> matching(const std::vector<std::string>& lines, const s
   return out;
 }
 
-// A sweep over all directions of the square lattice: 5 s or more, more than the 2 s before a
-// first line.
-const char* long_sweep = "sweep --kernel cubic --all-directions --q-min 0.8 --q-max 3 --q-step 0.0002 --threads 1";
+// A sweep over all directions of the square lattice, 44,001 q values on one thread: 8.5 s on
+// this project's machine when idle (the 11,001 of a step of 0.0002 took 2.1 s, and the run ended
+// before the 2 s of the first line whenever nothing else was running), 4 x the 2 s.
+const char* long_sweep = "sweep --kernel cubic --all-directions --q-min 0.8 --q-max 3 --q-step 0.00005 --threads 1";
 
 TEST(ProgressCli, SweepWritesPlainProgressLinesAndQuietNone) {
   const CliRun r = sphdrp::test::run_cli(long_sweep);
