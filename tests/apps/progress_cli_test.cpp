@@ -36,13 +36,19 @@ std::vector<std::string> matching(const std::vector<std::string>& lines, const s
   return out;
 }
 
-// A sweep over all directions of the square lattice, 44,001 q values on one thread: 8.5 s on
-// this project's machine when idle (the 11,001 of a step of 0.0002 took 2.1 s, and the run ended
-// before the 2 s of the first line whenever nothing else was running), 4 x the 2 s.
-const char* long_sweep = "sweep --kernel cubic --all-directions --q-min 0.8 --q-max 3 --q-step 0.00005 --threads 1";
+// Runs `sphdrp <args>` with SPHDRP_PROGRESS_SECONDS=0: lines from the start, every 5 % of the
+// work, so that a run of a fraction of a second shows them (the default 2 s before the first
+// line, ThrottledProgress's own tests in tests/common/progress_test.cpp, would ask for runs of
+// many seconds on any machine).
+CliRun run_cli_with_progress(const std::string& args) {
+  return sphdrp::test::run_shell("SPHDRP_PROGRESS_SECONDS=0 '" + std::string(SPHDRP_CLI) + "' " + args);
+}
+
+// A sweep over all directions of the square lattice: 2201 q values, 0.1 s.
+const char* long_sweep = "sweep --kernel cubic --all-directions --q-min 0.8 --q-max 3 --q-step 0.001 --threads 1";
 
 TEST(ProgressCli, SweepWritesPlainProgressLinesAndQuietNone) {
-  const CliRun r = sphdrp::test::run_cli(long_sweep);
+  const CliRun r = run_cli_with_progress(long_sweep);
   ASSERT_EQ(r.status, 0) << r.err;
   const std::regex re("sweep: ([0-9]+)/([0-9]+) q values \\([0-9]+%\\), " + number + " q values/s, elapsed " +
                       duration + ", ETA " + duration);
@@ -57,7 +63,7 @@ TEST(ProgressCli, SweepWritesPlainProgressLinesAndQuietNone) {
   EXPECT_EQ(m[1].str(), m[2].str()) << progress.back();  // the last line: all done
   EXPECT_NE(progress.back().find("ETA 0.0 s"), std::string::npos) << progress.back();
 
-  const CliRun q = sphdrp::test::run_cli(std::string(long_sweep) + " --quiet");
+  const CliRun q = run_cli_with_progress(std::string(long_sweep) + " --quiet");
   ASSERT_EQ(q.status, 0) << q.err;
   EXPECT_EQ(q.err, "");
   // The document does not depend on the progress (its metadata's command line aside).
@@ -72,11 +78,11 @@ TEST(ProgressCli, SweepWritesPlainProgressLinesAndQuietNone) {
 }
 
 TEST(ProgressCli, DuctWritesStepsSimulatedTimeAndRates) {
-  // 500 steps of 453,000 particles: several seconds, past the 2 s before the first plain line.
+  // A small duct (1.5 m x 0.06 m, 12 ms), its lines from the start (run_cli_with_progress).
   TempDir tmp;
   const std::string out = (tmp.path / "run").string();
-  const std::string args = "duct --dx 0.002 --dt 5e-6 --t-end 2.5e-3 --out '" + out + "'";
-  const CliRun r = sphdrp::test::run_cli(args);
+  const std::string args = "duct --length 1.5 --height 0.06 --t-end 12e-3 --out '" + out + "'";
+  const CliRun r = run_cli_with_progress(args);
   ASSERT_EQ(r.status, 0) << r.err;
   const std::regex re("duct: ([0-9]+)/([0-9]+) steps \\([0-9]+%\\), t = " + number + " s, " + number + " steps/s, " +
                       number + " particle-steps/s, elapsed " + duration + ", ETA " + duration);
@@ -87,9 +93,30 @@ TEST(ProgressCli, DuctWritesStepsSimulatedTimeAndRates) {
   ASSERT_TRUE(std::regex_match(progress.back(), m, re));
   EXPECT_EQ(m[1].str(), m[2].str()) << progress.back();
 
-  const CliRun q = sphdrp::test::run_cli(args + " --overwrite --quiet");
+  const CliRun q = run_cli_with_progress(args + " --overwrite --quiet");
   ASSERT_EQ(q.status, 0) << q.err;
   EXPECT_EQ(q.err, "");
+}
+
+TEST(ProgressCli, TheDefaultKeepsAQuickRunSilent) {
+  // Without SPHDRP_PROGRESS_SECONDS nothing comes before 2 s: the same sweep prints no line.
+  const CliRun r =
+      sphdrp::test::run_shell("env -u SPHDRP_PROGRESS_SECONDS '" + std::string(SPHDRP_CLI) + "' " + long_sweep);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(ProgressCli, ABadProgressSecondsIsRefusedInOneLine) {
+  for (const char* value : {"abc", "-1", "nan", "1e9", "2s", "''"}) {
+    const CliRun r = sphdrp::test::run_shell(std::string("SPHDRP_PROGRESS_SECONDS=") + value + " '" +
+                                             std::string(SPHDRP_CLI) + "' " + long_sweep);
+    EXPECT_EQ(r.status, 2) << value << ": " << r.err;
+    const std::vector<std::string> lines = stderr_lines(r.err);
+    ASSERT_EQ(lines.size(), 1u) << value << ": " << r.err;
+    EXPECT_NE(lines[0].find("SPHDRP_PROGRESS_SECONDS"), std::string::npos) << lines[0];
+    EXPECT_NE(lines[0].find("[0, 86400]"), std::string::npos) << lines[0];
+    EXPECT_EQ(r.out, "") << value;
+  }
 }
 
 TEST(ProgressCli, BadInputPrintsOneLineAndNoProgress) {
