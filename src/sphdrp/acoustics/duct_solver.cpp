@@ -165,6 +165,19 @@ long planned_steps(const DuctConfig& c) {
   return std::max(1L, static_cast<long>(std::ceil(c.effective_t_end() / c.dt - 1e-9)));
 }
 
+ProgressTick step_tick(std::string_view what, const DuctSolver& solver, long step, long total, double elapsed_s) {
+  ProgressTick t;
+  t.what = what;
+  t.unit = "steps";
+  t.done = step;
+  t.total = total;
+  t.elapsed_s = elapsed_s;
+  t.simulated_s = static_cast<double>(step) * solver.config().dt;
+  t.work_per_unit = static_cast<double>(solver.scene().size());
+  t.work_unit = "particle-steps";
+  return t;
+}
+
 RunResult run(DuctSolver& solver, const RunCallbacks& cb, const DuctCheckpoint* resume) {
   using clock = std::chrono::steady_clock;
   const DuctConfig& c = solver.config();

@@ -45,6 +45,7 @@
 #include "sphdrp/acoustics/duct_config.hpp"
 #include "sphdrp/acoustics/duct_operator.hpp"
 #include "sphdrp/acoustics/duct_scene.hpp"
+#include "sphdrp/common/progress.hpp"
 #include "sphdrp/dispersion/gradient_operator.hpp"
 #include "sphdrp/kernels/kernel.hpp"
 
@@ -260,6 +261,11 @@ struct RunCallbacks {
 
 /// The steps run() takes for a configuration: ceil(t_end / dt), at least 1.
 [[nodiscard]] long planned_steps(const DuctConfig& config);
+
+/// A RunCallbacks::progress report as a ProgressTick (progress.hpp) named `what`: the steps,
+/// the simulated time step dt, and the particle-steps of the solver's scene.
+[[nodiscard]] ProgressTick step_tick(std::string_view what, const DuctSolver& solver, long step, long total,
+                                     double elapsed_s);
 
 /// Runs the solver to config.effective_t_end(), recording every probe at every step, or until
 /// a blow-up is detected or callbacks.stop asks (then complete = false and the record ends at

@@ -250,18 +250,7 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFile
     cb.progress = [&](long step, long total, double wall) {
       if (stream) stream->flush();  // what a progress report counts is on disk
       if (progress.step) progress.step(step, total, wall);
-      if (progress.ticks) {
-        ProgressTick t;
-        t.what = "duct";
-        t.unit = "steps";
-        t.done = step;
-        t.total = total;
-        t.elapsed_s = wall;
-        t.simulated_s = static_cast<double>(step) * c.dt;
-        t.work_per_unit = static_cast<double>(solver.scene().size());
-        t.work_unit = "particle-steps";
-        progress.ticks(t);
-      }
+      if (progress.ticks) progress.ticks(ac::step_tick("duct", solver, step, total, wall));
     };
   cb.stop = stop;
   bool checkpointed = resuming;  // checkpoint.bin is in the directory

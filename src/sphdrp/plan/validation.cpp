@@ -165,16 +165,7 @@ ValidationRun validate_on_duct(const Problem& pr, const Setting& s, const CostMo
   acoustics::RunCallbacks callbacks;
   if (progress)
     callbacks.progress = [&](long step, long total, double wall) {
-      ProgressTick t;
-      t.what = label;
-      t.unit = "steps";
-      t.done = step;
-      t.total = total;
-      t.elapsed_s = wall;
-      t.simulated_s = static_cast<double>(step) * c.dt;
-      t.work_per_unit = static_cast<double>(solver.scene().size());
-      t.work_unit = "particle-steps";
-      progress(t);
+      progress(acoustics::step_tick(label, solver, step, total, wall));
     };
   const acoustics::RunResult run = acoustics::run(solver, callbacks);
   if (run.probes.size() != 2) throw computation_error("`validate`: the duct run did not record two probes");
