@@ -95,14 +95,7 @@ std::map<std::string, std::string> files_of(const fs::path& dir) {
   return out;
 }
 
-std::vector<std::string> temporaries_in(const fs::path& dir) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (name.front() == '.' || name.find(".tmp") != std::string::npos) out.push_back(name);
-  }
-  return out;
-}
+using sphdrp::test::temporaries_in;
 
 /// The runs the tests share: an uninterrupted one and one stopped by SIGTERM.
 struct SharedRuns {

@@ -65,15 +65,7 @@ std::map<std::string, std::string> contents(const fs::path& dir) {
   return out;
 }
 
-/// Names in `dir` that look like temporaries: dot-files or *.tmp*.
-std::vector<std::string> temporaries(const fs::path& dir) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (name.front() == '.' || name.find(".tmp") != std::string::npos) out.push_back(name);
-  }
-  return out;
-}
+using sphdrp::test::temporaries_in;
 
 using sphdrp::test::spawn_duct;
 using sphdrp::test::wait_for_process;
@@ -155,7 +147,7 @@ TEST_P(DuctSignal, StopsAtTheNextStepWithTheRecordSoFar) {
   EXPECT_GE(vtu, 1 + rows / 100);
   EXPECT_EQ(static_cast<long>(s["files"].size()), vtu + 3);  // + run.toml, probe_0.csv, duct.pvd
   EXPECT_TRUE(fs::exists(out / "run.toml"));                 // the record, written before the first step
-  EXPECT_TRUE(temporaries(out).empty()) << temporaries(out).front();
+  EXPECT_TRUE(temporaries_in(out).empty()) << temporaries_in(out).front();
   const std::string e = slurp(err);
   EXPECT_EQ(count_lines(e), 1) << e;
   EXPECT_TRUE(StartsWith(e, fmt::format("sphdrp duct: stopped by {} after {} of", name, steps))) << e;
@@ -325,7 +317,7 @@ TEST(FileOut, AnInputFileOrAFifoIsNotReplaced) {
   struct stat st {};
   ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
   EXPECT_TRUE(S_ISFIFO(st.st_mode));
-  EXPECT_TRUE(temporaries(tmp.path).empty());
+  EXPECT_TRUE(temporaries_in(tmp.path).empty());
 }
 
 TEST(PaperSignal, SigtermWhileComputingLeavesNothing) {
@@ -354,7 +346,7 @@ TEST(PaperSignal, SigtermWhileComputingLeavesNothing) {
   EXPECT_EQ(WTERMSIG(status), SIGTERM);
   // Nothing, or (had the signal come during the writes) everything and no temporary directory.
   if (fs::exists(out)) {
-    EXPECT_TRUE(temporaries(out).empty());
+    EXPECT_TRUE(temporaries_in(out).empty());
     long entries = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(out)) ++entries;
     EXPECT_TRUE(entries == 0 || entries == 7) << entries;
@@ -422,7 +414,7 @@ TEST(DuctStream, WrittenFilesEqualTheInMemoryRun) {
   }
   EXPECT_EQ(slurp(out / "dispersion_measured.csv"), mem.dispersion_csv);
   EXPECT_EQ(slurp(out / "summary.json"), disk.summary_json);
-  EXPECT_TRUE(temporaries(out).empty());
+  EXPECT_TRUE(temporaries_in(out).empty());
 }
 
 TEST(DuctStream, SnapshotsAreWrittenAndDroppedNotKept) {

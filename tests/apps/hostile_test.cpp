@@ -88,9 +88,14 @@ std::string with_option(const std::vector<std::string>& base, const std::string&
       ++i;
       continue;
     }
-    args += " " + quote(base[i]);
+    args += ' ';
+    args += quote(base[i]);
   }
-  return args + " " + option + " " + quote(value);
+  args += ' ';
+  args += option;
+  args += ' ';
+  args += quote(value);
+  return args;
 }
 
 std::vector<std::string> hostile_lines(const std::string& text) {

@@ -47,6 +47,16 @@ inline std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
+/// Names in `dir` that look like temporaries: dot-files or *.tmp*.
+inline std::vector<std::string> temporaries_in(const std::filesystem::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.front() == '.' || name.find(".tmp") != std::string::npos) out.push_back(name);
+  }
+  return out;
+}
+
 /// What a command run through the shell left: its exit status (-1 when it did not exit, e.g.
 /// killed by a signal), its standard output (when captured) and its standard error.
 struct CliRun {
@@ -118,7 +128,13 @@ inline pid_t spawn_duct(const std::vector<std::string>& args, const std::filesys
 
 /// Runs `sphdrp <args>` (args already shell-quoted where needed).
 inline CliRun run_cli(const std::string& args, bool capture_stdout = true) {
-  return run_shell("'" + std::string(SPHDRP_CLI) + "' " + args, capture_stdout);
+  // Appended piece by piece: `"'" + std::string(...)` trips GCC 12's -Wstringop-overflow false
+  // positive at -O3.
+  std::string command = "'";
+  command += SPHDRP_CLI;
+  command += "' ";
+  command += args;
+  return run_shell(command, capture_stdout);
 }
 #endif
 
