@@ -11,7 +11,7 @@ packages=(
   libcli11-dev libfmt-dev nlohmann-json3-dev libtomlplusplus-dev
   python3-dev pybind11-dev python3-pybind11
   python3-numpy python3-matplotlib python3-pytest
-  python3-nbconvert python3-nbclient python3-nbformat python3-ipykernel
+  python3-nbconvert python3-nbclient python3-nbformat python3-ipykernel jupyter-nbconvert jupyter-core
 )
 
 missing=()
