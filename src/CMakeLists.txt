@@ -15,6 +15,7 @@ add_library(sphdrp_core
   sphdrp/common/errors.cpp
   sphdrp/common/fields.cpp
   sphdrp/common/progress.cpp
+  sphdrp/common/quantities.cpp
   sphdrp/common/sha256.cpp
   sphdrp/kernels/kernel.cpp
   sphdrp/kernels/kernel_file.cpp

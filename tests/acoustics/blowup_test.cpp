@@ -91,7 +91,7 @@ TEST(DuctBlowup, AboveTheLimitBlowsUpAndIsReportedIncomplete) {
     EXPECT_EQ(j.at("steps_completed"), r.steps);
     EXPECT_EQ(j.at("steps_planned"), planned);
     const std::string csv = probe_csv(r, a, 0);
-    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), r.steps + 1);  // header + samples
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), r.steps + 7);  // 6 units lines, header, samples
   }
 }
 
@@ -219,7 +219,7 @@ TEST(DuctBlowupCli, ExitStatus3WithIncompleteOutputs) {
   EXPECT_LT(steps, j.at("steps_planned").get<long>());
   EXPECT_TRUE(Contains(e, fmt::format("step {} ", steps))) << e;
   const std::string csv = slurp(out / "probe_0.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), steps + 1);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), steps + 7);  // 6 units lines, the header, the rows
   // Bad factor: exit 2, named.
   const int rc2 = std::system(
       fmt::format("{} duct --blowup-factor 1 --quiet --out {} 2> {}", SPHDRP_CLI, (dir / "bad").string(), err.string())

@@ -58,10 +58,14 @@ TEST(DuctCli, WritesSummaryAndProbes) {
   }
   EXPECT_TRUE(s.contains("pml_reflection"));
   const std::string csv = slurp(out / "probe_1.csv");
-  EXPECT_TRUE(StartsWith(csv, "t,p,p_exact,p_predicted,u,v\n"));
-  const long rows = std::count(csv.begin(), csv.end(), '\n') - 1;
+  EXPECT_TRUE(StartsWith(csv,
+                         "# units.t: s\n# units.p: Pa\n# units.p_exact: Pa\n# units.p_predicted: Pa\n# units.u: m/s\n# "
+                         "units.v: m/s\nt,p,p_exact,p_predicted,u,v\n"));
+  const long rows = std::count(csv.begin(), csv.end(), '\n') - 7;  // 6 units lines and the header
   EXPECT_EQ(rows, s["steps"].get<long>());
   EXPECT_TRUE(StartsWith(slurp(out / "dispersion_measured.csv"),
+                         "# units.omega: rad/s\n# units.f_hz: Hz\n# units.kdx: 1\n# units.c_measured: m/s\n"
+                         "# units.c_theory: m/s\n# units.weight: 1\n# units.phase: rad\n# units.ambiguous: -\n"
                          "omega,f_hz,kdx,c_measured,c_theory,weight,phase,ambiguous\n"));
   EXPECT_EQ(s["source"]["kind"], "gaussian");
 }

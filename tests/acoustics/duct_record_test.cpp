@@ -75,7 +75,9 @@ TEST(DuctRecord, RunTomlReproducesTheProbeRecordsExactly) {
   ASSERT_EQ(first.size(), 2u);
   ASSERT_EQ(second.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_TRUE(StartsWith(first[i], "t,p,p_exact,p_predicted,u,v\n"));
+    EXPECT_TRUE(StartsWith(first[i],
+                           "# units.t: s\n# units.p: Pa\n# units.p_exact: Pa\n# units.p_predicted: Pa\n# units.u: "
+                           "m/s\n# units.v: m/s\nt,p,p_exact,p_predicted,u,v\n"));
     EXPECT_GT(record_lines(first[i]), 100);
     EXPECT_EQ(first[i], second[i]) << "probe " << i;
   }

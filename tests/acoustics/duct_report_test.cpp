@@ -107,7 +107,9 @@ TEST(DuctReport, TextFormats) {
   EXPECT_TRUE(Contains(pvd, "<DataSet timestep=\"0.001\" group=\"\" part=\"0\" file=\"b.vtu\"/>"));
   const DuctAnalysis a = analyse(s, r);
   const std::string csv = probe_csv(r, a, 0);
-  EXPECT_TRUE(StartsWith(csv, "t,p,p_exact,p_predicted,u,v\n0,"));
+  EXPECT_TRUE(StartsWith(csv,
+                         "# units.t: s\n# units.p: Pa\n# units.p_exact: Pa\n# units.p_predicted: Pa\n# units.u: m/s\n# "
+                         "units.v: m/s\nt,p,p_exact,p_predicted,u,v\n0,"));
   const std::string json = summary_json(s, r, a, {"probe_0.csv"});
   for (const char* key : {"\"rel_l2_error\"", "\"prediction_rel_diff\"", "\"cfl_limit\"", "\"particle_steps_per_s\"",
                           "\"pml_reflection\"", "\"t0\"", "\"arrival_shift_s\""})

@@ -133,8 +133,10 @@ TEST_P(DuctSignal, StopsAtTheNextStepWithTheRecordSoFar) {
   EXPECT_LT(steps, s["steps_planned"].get<long>());
   // The probe file in the complete layout, one row per step taken.
   const std::string csv = slurp(out / "probe_0.csv");
-  EXPECT_TRUE(StartsWith(csv, "t,p,p_exact,p_predicted,u,v\n"));
-  EXPECT_EQ(count_lines(csv) - 1, steps);
+  EXPECT_TRUE(StartsWith(csv,
+                         "# units.t: s\n# units.p: Pa\n# units.p_exact: Pa\n# units.p_predicted: Pa\n# units.u: m/s\n# "
+                         "units.v: m/s\nt,p,p_exact,p_predicted,u,v\n"));
+  EXPECT_EQ(count_lines(csv) - 7, steps);  // 6 units lines and the header
   // The snapshots so far, each listed in duct.pvd and in the summary.
   const std::string pvd = slurp(out / "duct.pvd");
   long vtu = 0;
@@ -410,7 +412,9 @@ TEST(DuctStream, WrittenFilesEqualTheInMemoryRun) {
   ASSERT_EQ(mem.probe_csv.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(slurp(out / fmt::format("probe_{}.csv", i)), mem.probe_csv[i]) << i;
-    EXPECT_TRUE(StartsWith(mem.probe_csv[i], "t,p,p_exact,p_predicted,u,v\n"));
+    EXPECT_TRUE(StartsWith(mem.probe_csv[i],
+                           "# units.t: s\n# units.p: Pa\n# units.p_exact: Pa\n# units.p_predicted: Pa\n# units.u: "
+                           "m/s\n# units.v: m/s\nt,p,p_exact,p_predicted,u,v\n"));
   }
   EXPECT_EQ(slurp(out / "dispersion_measured.csv"), mem.dispersion_csv);
   EXPECT_EQ(slurp(out / "summary.json"), disk.summary_json);

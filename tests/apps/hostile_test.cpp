@@ -382,7 +382,7 @@ TEST(HostileMessages, AHugeFiniteAngleIsThatDirection) {
   auto kstar_of = [](const std::string& theta) {
     const CliRun r = run_limited("kstar --q 1.02 --format json --theta " + theta);
     EXPECT_EQ(r.status, 0) << theta << ": " << r.err;
-    const std::size_t at = r.out.find("\"kstar_dx\"");
+    const std::size_t at = r.out.find("\n  \"kstar_dx\"");  // the member, not metadata.units's entry
     return at == std::string::npos ? std::string("none") : r.out.substr(at, r.out.find(',', at) - at);
   };
   EXPECT_EQ(kstar_of("1e308"), kstar_of(fmt::format("{}", std::fmod(1e308, 360.0))));

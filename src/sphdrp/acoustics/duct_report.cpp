@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sphdrp/common/constants.hpp"
+#include "sphdrp/common/quantities.hpp"
 #include "sphdrp/dispersion/time_integrator.hpp"
 
 namespace sphdrp::acoustics {
@@ -94,7 +95,7 @@ DuctAnalysis analyse(const DuctSolver& solver, const RunResult& run) {
 
 std::string probe_csv(const RunResult& run, const DuctAnalysis& a, std::size_t probe) {
   const ProbeSeries& ps = run.probes.at(probe);
-  std::string out = "t,p,p_exact,p_predicted,u,v\n";
+  std::string out = csv_unit_lines({"t", "p", "p_exact", "p_predicted", "u", "v"}) + "t,p,p_exact,p_predicted,u,v\n";
   out.reserve(run.t.size() * 96);
   for (std::size_t k = 0; k < run.t.size(); ++k)
     out += fmt::format("{:.9g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}\n", run.t[k], ps.p[k], a.p_exact[probe][k],
@@ -103,7 +104,8 @@ std::string probe_csv(const RunResult& run, const DuctAnalysis& a, std::size_t p
 }
 
 std::string dispersion_csv(const DuctAnalysis& a, double dx) {
-  std::string out = "omega,f_hz,kdx,c_measured,c_theory,weight,phase,ambiguous\n";
+  std::string out = csv_unit_lines({"omega", "f_hz", "kdx", "c_measured", "c_theory", "weight", "phase", "ambiguous"}) +
+                    "omega,f_hz,kdx,c_measured,c_theory,weight,phase,ambiguous\n";
   for (const auto& d : a.dispersion)
     out += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.12g},{}\n", d.omega, d.omega / (2.0 * pi),
                        d.kdx_theory, d.c_measured, d.c_theory, d.weight, d.phase, d.ambiguous ? 1 : 0);

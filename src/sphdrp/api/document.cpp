@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "sphdrp/common/errors.hpp"
+#include "sphdrp/common/quantities.hpp"
 
 #ifndef SPHDRP_VERSION
 #define SPHDRP_VERSION "unknown"
@@ -52,6 +54,65 @@ void add_warning(Document& doc, const std::string& line) {
   doc.warnings.push_back(line);
   if (!doc.metadata.contains("warnings")) doc.metadata["warnings"] = Json::array();
   doc.metadata["warnings"].push_back(line);
+}
+
+namespace {
+
+/// Every name of the output once, in order of appearance: fields (and the members of an object
+/// or of a list of objects among them), the table's name and columns, the extra members
+/// (likewise).
+std::vector<std::string> output_names(const Document& doc) {
+  std::vector<std::string> names;
+  auto add = [&](const std::string& n) {
+    if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+  };
+  auto members = [&](const Json& obj) {
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      add(it.key());
+      const Json& v = it.value();
+      if (v.is_object()) {
+        for (auto m = v.begin(); m != v.end(); ++m) add(m.key());
+      } else if (v.is_array()) {
+        for (const Json& e : v)
+          if (e.is_object())
+            for (auto m = e.begin(); m != e.end(); ++m) add(m.key());
+      }
+    }
+  };
+  members(doc.fields);
+  if (!doc.table_name.empty()) add(doc.table_name);
+  for (const std::string& c : doc.table.columns) add(c);
+  members(doc.extra);
+  return names;
+}
+
+std::optional<std::string> unit_of(const Document& doc, const std::string& name) {
+  if (doc.units.is_object() && doc.units.contains(name) && doc.units[name].is_string())
+    return doc.units[name].get<std::string>();
+  if (const auto q = find_quantity(name)) return q->unit;
+  return std::nullopt;
+}
+
+}  // namespace
+
+Json units_of(const Document& doc) {
+  Json u = Json::object();
+  for (const std::string& n : output_names(doc))
+    if (const auto unit = unit_of(doc, n)) u[n] = *unit;
+  return u;
+}
+
+std::vector<std::string> names_without_units(const Document& doc) {
+  std::vector<std::string> out;
+  for (const std::string& n : output_names(doc))
+    if (!unit_of(doc, n)) out.push_back(n);
+  return out;
+}
+
+Json with_units(const Document& doc) {
+  Json m = doc.metadata;
+  m["units"] = units_of(doc);
+  return m;
 }
 
 namespace {
@@ -228,7 +289,7 @@ std::string render(const Document& doc, Format format) {
         out += Json(key).dump() + ": ";
         write_json(value, 2, out);
       };
-      member("metadata", doc.metadata);
+      member("metadata", with_units(doc));
       for (auto it = doc.fields.begin(); it != doc.fields.end(); ++it) member(it.key(), it.value());
       if (!doc.table_name.empty()) {
         out += first ? "{\n  " : ",\n  ";
@@ -258,7 +319,7 @@ std::string render(const Document& doc, Format format) {
       return out;
     }
     case Format::csv: {
-      comment_lines("", doc.metadata, out);
+      comment_lines("", with_units(doc), out);
       if (doc.table_name.empty()) {
         std::string head, row;
         bool first = true;
@@ -293,7 +354,8 @@ std::string render(const Document& doc, Format format) {
           "conventions: dx = 1 (lattice units), q = h/dx, kernels normalised over their actual support, "
           "Eq. 20 modified wavenumber\n";
       for (auto it = doc.metadata.begin(); it != doc.metadata.end(); ++it) {
-        if (it.key() == "tool" || it.key() == "version" || it.key() == "command_line" || it.key() == "conventions")
+        if (it.key() == "tool" || it.key() == "version" || it.key() == "command_line" || it.key() == "conventions" ||
+            it.key() == "units")
           continue;
         out += it.key() + ": " + one_line(it.value()) + "\n";
       }

@@ -34,6 +34,10 @@ struct Table {
 ///  - warnings: one line each, for the user (a kernel file run off its design, files skipped): the
 ///    front ends show them (the CLI on stderr as "<command>: warning: <line>", Python as
 ///    warnings.warn(line, UserWarning)); add_warning also records them in metadata "warnings".
+///  - units: the unit of a name whose meaning here differs from common/quantities.hpp's (rarely needed).
+/// Every rendering (and the Python bindings) adds metadata "units": {name: unit} for every
+/// name of the output (table columns, fields, the members of objects and lists of objects), from
+/// common/quantities.hpp (with_units()); in CSV one "# units.<name>: <unit>" line each.
 struct Document {
   Json metadata = Json::object();
   Json fields = Json::object();
@@ -41,7 +45,19 @@ struct Document {
   Table table;
   Json extra = Json::object();
   std::vector<std::string> warnings;
+  Json units = Json::object();
 };
+
+/// {name: unit} for every name of the document's output, in order of appearance: its own
+/// `units` first, else common/quantities.hpp's entry; a name without either is left out (and
+/// tests/apps/units_test.cpp fails on it).
+[[nodiscard]] Json units_of(const Document& doc);
+
+/// The output names of `doc` that have no unit (the ones units_of() leaves out).
+[[nodiscard]] std::vector<std::string> names_without_units(const Document& doc);
+
+/// doc.metadata with "units" (units_of(doc)) appended: the metadata every rendering writes.
+[[nodiscard]] Json with_units(const Document& doc);
 
 /// Appends a one-line warning to doc.warnings and to the array metadata["warnings"].
 void add_warning(Document& doc, const std::string& line);

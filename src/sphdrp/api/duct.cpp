@@ -21,6 +21,7 @@
 #include "sphdrp/acoustics/duct_solver.hpp"
 #include "sphdrp/api/document.hpp"
 #include "sphdrp/api/output.hpp"
+#include "sphdrp/common/quantities.hpp"
 
 namespace sphdrp::api {
 
@@ -52,8 +53,8 @@ class StreamedFiles {
           "# tool: sphdrp\n# version: {}\n# file: probe {} of a `sphdrp duct` run at ({:.9g}, {:.9g}) m, the "
           "particle nearest to ({:.9g}, {:.9g}) m\n# status: partial, one row per step appended while the run "
           "goes (written through every 20 ms); when it ends this file is replaced by the complete record, columns "
-          "t,p,p_exact,p_predicted,u,v (summary.json is written last)\nt,p,p_exact,u,v\n",
-          version(), i, x, y, pr.x, pr.y));
+          "t,p,p_exact,p_predicted,u,v (summary.json is written last)\n{}t,p,p_exact,u,v\n",
+          version(), i, x, y, pr.x, pr.y, csv_unit_lines({"t", "p", "p_exact", "u", "v"})));
     }
   }
 
@@ -183,7 +184,7 @@ DuctRun run_duct(const ac::DuctConfig& c, const DuctProgress& progress, DuctFile
     say(fmt::format(
         "duct: warning: the pulse's spectrum at the step's Nyquist frequency 1/(2 dt) = {:.4g} Hz is {:.2g} "
         "of its peak: the inflow zone, sampled at the steps, aliases it into the band (lower the config's "
-        "{}, or --dt)",
+        "{}, or the time step dt)",
         0.5 / c.dt, alias, c.source == ac::SourceKind::gaussian ? "bandwidth" : "frequency, raise its cycles"));
   const auto t_setup = std::chrono::steady_clock::now();
   ac::DuctSolver solver(c);
