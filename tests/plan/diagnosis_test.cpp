@@ -72,7 +72,7 @@ TEST(PlanDiagnosis, NamesAKernelTheLatticeDoesNotDefine) {
   o.kernels.erase(o.kernels.begin());
   const detail::Enumeration only_file(p, o);
   EXPECT_EQ(detail::no_builtin_reason(only_file, detail::diagnose_infeasible(only_file)),
-            "no built-in kernel was enumerated (--kernels)");
+            "no built-in kernel was enumerated (the kernels option)");
 }
 
 }  // namespace

@@ -59,7 +59,7 @@ void validate_on_duct(const PlanRequest& req, const plan::PlanResult& r, const p
   if (chosen.empty())
     throw invalid_input("validate",
                         fmt::format("no front setting qualifies (predicted error in [E/4, 2.5] rad, predicted wall <= "
-                                    "--validate-max-wall {} s)",
+                                    "`validate_max_wall` {} s)",
                                     req.validate_max_wall));
   Json front = Json::array();
   for (const auto& row : doc.table.rows) {
@@ -98,7 +98,7 @@ void validate_on_duct(const PlanRequest& req, const plan::PlanResult& r, const p
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     const auto& [role, s] = chosen[i];
     // Each run's progress on its own (a run's steps, its ETA), unless quiet.
-    const std::string label = fmt::format("plan --validate run {}/{} ({})", i + 1, chosen.size(), role);
+    const std::string label = fmt::format("plan validation run {}/{} ({})", i + 1, chosen.size(), role);
     const plan::ValidationRun v =
         plan::validate_on_duct(r.problem, s, cost, 2.0, 2.0, req.quiet ? ProgressCallback{} : req.progress, label);
     const bool ok =
@@ -132,7 +132,7 @@ void validate_on_duct(const PlanRequest& req, const plan::PlanResult& r, const p
   doc.fields["validation_runs"] = chosen.size();
   doc.fields["validation_within_targets"] = within;
   doc.metadata["validation"] =
-      "duct (sphdrp::acoustics, 1 thread), probes on the axis --distance apart, source bandwidth B = min(pi fmax, "
+      "duct (sphdrp::acoustics, 1 thread), probes on the axis the distance apart, source bandwidth B = min(pi fmax, "
       "the bound that keeps the step's alias of 1/dt - fmax below 1e-4 of fmax's amplitude); "
       "phase error max over 48 frequencies <= fmax of |arg(P2 conj(P1) exp(-i omega d/c0))|; targets: error ratio "
       "within 1.5x, wall ratio within 2x";
@@ -433,7 +433,7 @@ const FieldTable<PlanRequest>& plan_fields() {
         [](auto& r) -> auto& { return r.max_cfl_fraction; });
     add(
         {.name = "refine",
-         .help = "pattern search around each choice's cheapest grid setting (--no-refine: the grid only)",
+         .help = "pattern search around each choice's cheapest grid setting (turned off: the grid only)",
          .range = "a flag",
          .default_note = "on",
          .negated = true},
@@ -452,7 +452,7 @@ const FieldTable<PlanRequest>& plan_fields() {
         [](auto& r) -> auto& { return r.depth; });
     add(
         {.name = "walls",
-         .help = "2D square lattice: the duct's mirror walls at y = 0 and `width` (--no-walls: none; the cost model "
+         .help = "2D square lattice: the duct's mirror walls at y = 0 and `width` (turned off: none; the cost model "
                  "then counts every lattice neighbour)",
          .range = "a flag",
          .default_note = "on",

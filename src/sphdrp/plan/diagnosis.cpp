@@ -81,7 +81,7 @@ invalid_input no_feasible_setting(const Enumeration& en, const std::vector<Infea
 std::string no_builtin_reason(const Enumeration& en, const std::vector<Infeasible>& infeasible) {
   const auto& choices = en.choices;
   if (std::none_of(choices.begin(), choices.end(), [](const KernelChoice& ch) { return ch.builtin; }))
-    return "no built-in kernel was enumerated (--kernels)";
+    return "no built-in kernel was enumerated (the kernels option)";
   std::string reason = "no built-in kernel setting meets E";
   for (const auto& inf : infeasible)
     if (std::none_of(choices.begin(), choices.end(),
