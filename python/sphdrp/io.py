@@ -101,6 +101,16 @@ class Table:
     def to_dict(self) -> dict[str, np.ndarray]:
         return dict(self._data)
 
+    @property
+    def units(self) -> dict[str, str]:
+        """``{name: unit}`` from the file's ``# units.<name>: <unit>`` metadata lines."""
+        out = {}
+        for line in self.meta:
+            if line.startswith("units.") and ":" in line:
+                k, v = line[len("units."):].split(":", 1)
+                out[k.strip()] = v.strip()
+        return out
+
 
 def read_csv(path: str | Path) -> Table:
     """Read a CSV written by the tools: leading ``#`` lines are metadata, then a header row."""

@@ -28,6 +28,7 @@
 #include "sphdrp/api/plan.hpp"
 #include "sphdrp/api/stability.hpp"
 #include "sphdrp/common/progress.hpp"
+#include "sphdrp/common/quantities.hpp"
 #include "sphdrp/design/design.hpp"
 #include "sphdrp/kernels/kernel_file.hpp"
 
@@ -45,11 +46,11 @@ struct Command {
 std::string provenance(const std::string& python_name) { return "python: sphdrp." + python_name + "(...)"; }
 
 /// The library's warnings as warnings.warn(line, UserWarning), attributed to the caller of the
-/// sphdrp function (stacklevel 2: past the function _api.py makes). A filter that turns them into
-/// errors raises.
+/// sphdrp function (stacklevel 4: past _api.py's single(), _swept_call() and the function
+/// itself; every call goes through all three). A filter that turns them into errors raises.
 void warn(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings)
-    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 2) != 0) throw py::error_already_set();
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 4) != 0) throw py::error_already_set();
 }
 
 /// Progress of a long run with quiet=False: plain lines on stderr (every 5 % or 2 s, whichever
@@ -313,6 +314,32 @@ void bind_commands(py::module_& m) {
       },
       py::arg("command"),
       "The field table of a subcommand: one dict per option (name, type, help, range, default...).");
+  m.def(
+      "quantities",
+      [] {
+        py::dict out;
+        for (const auto& q : sphdrp::quantities()) {
+          py::dict e;
+          e["unit"] = q.unit;
+          e["description"] = q.description;
+          out[py::str(q.name)] = e;
+        }
+        return out;
+      },
+      "Every output name with its unit and description (sphdrp/common/quantities.hpp): {name: {unit, description}}.");
+  m.def(
+      "quantity",
+      [](const std::string& name) -> py::object {
+        const auto q = sphdrp::find_quantity(name);
+        if (!q) return py::none();
+        py::dict e;
+        e["name"] = q->name;
+        e["unit"] = q->unit;
+        e["description"] = q->description;
+        return e;
+      },
+      py::arg("name"),
+      "The entry of one output name (a qualified name such as kbar_dx_square takes kbar_dx's), or None.");
   m.def(
       "run",
       [](const std::string& name, const std::string& function, const py::dict& kwargs) {

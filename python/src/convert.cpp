@@ -102,7 +102,7 @@ bool is_sequence(const py::handle& o) {
 
 py::dict to_python(const api::Document& doc) {
   py::dict d;
-  d["metadata"] = to_python(doc.metadata);
+  d["metadata"] = to_python(api::with_units(doc));  // with "units", as every rendering
   for (auto it = doc.fields.begin(); it != doc.fields.end(); ++it) d[py::str(it.key())] = to_python(it.value());
   if (!doc.table_name.empty()) {
     py::dict cols;

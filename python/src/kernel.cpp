@@ -40,7 +40,18 @@ py::array_t<double> vectorise(const char* argument, const py::array_t<double, py
 void bind_kernel(py::module_& m) {
   py::class_<Kernel>(m, "Kernel",
                      "An SPH kernel W(r, h) = sigma_d / h^d w(r/h), normalised over its actual support (built-in "
-                     "name or kernel file).")
+                     "name or kernel file).\n\n"
+                     "Parameters\n----------\nname : str\n"
+                     "    A built-in kernel (cubic, quintic, wendland_c2, wendland_c4, wendland_c6, gaussian, "
+                     "cubic_eq4) or the path of a kernel file written by ``sphdrp.design``.\n\n"
+                     "Notes\n-----\n"
+                     "``value(r, h, dim)`` and ``derivative(r, h, dim)`` give W and dW/dr (r and h in the same "
+                     "length unit, W in 1/length^dim); ``w(q, dim)`` and ``dwdq(q, dim)`` the unnormalised shape "
+                     "of q = r/h; ``support_radius(h)`` is kappa h. Each takes a NumPy array (or a number) and "
+                     "returns an array of the same shape.\n\n"
+                     "Examples\n--------\n"
+                     ">>> import sphdrp\n>>> k = sphdrp.Kernel('cubic')\n>>> k.support_radius(1.0)\n2.0\n"
+                     ">>> k.value([0.0, 1.0], 1.0, 1)\narray([0.66666667, 0.16666667])\n")
       .def(py::init([](const std::string& name_or_path) { return resolve_kernel(name_or_path); }), py::arg("name"))
       .def_property_readonly("name", &Kernel::name)
       .def_property_readonly("support_factor", &Kernel::support_factor)

@@ -127,7 +127,7 @@ def test_kernels_equal_cli(sp, cli):
     name = py["table"]
     rows = c[name]
     assert [r["name"] for r in rows] == list(py[name]["name"])
-    lst = sp.kernels()
+    lst = sp.kernels().rows()  # one dict per kernel (sphdrp.kernels() is the table itself)
     assert [k["name"] for k in lst] == [r["name"] for r in rows]
     for r, k in zip(rows, lst):
         _same(r, k)
