@@ -64,8 +64,8 @@ TEST(DuctCli, WritesSummaryAndProbes) {
   const long rows = std::count(csv.begin(), csv.end(), '\n') - 7;  // 6 units lines and the header
   EXPECT_EQ(rows, s["steps"].get<long>());
   EXPECT_TRUE(StartsWith(slurp(out / "dispersion_measured.csv"),
-                         "# units.omega: rad/s\n# units.f_hz: Hz\n# units.kdx: 1\n# units.c_measured: m/s\n"
-                         "# units.c_theory: m/s\n# units.weight: 1\n# units.phase: rad\n# units.ambiguous: -\n"
+                         "# units.omega: rad/s\n# units.f_hz: Hz\n# units.kdx: 1\n# units.c_measured: 1\n"
+                         "# units.c_theory: 1\n# units.weight: 1\n# units.phase: rad\n# units.ambiguous: -\n"
                          "omega,f_hz,kdx,c_measured,c_theory,weight,phase,ambiguous\n"));
   EXPECT_EQ(s["source"]["kind"], "gaussian");
 }
