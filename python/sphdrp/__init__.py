@@ -41,7 +41,7 @@ try:
 except ImportError:
     _build_info = None
 
-__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "stability", "plan", "paper", "duct", "design",
+__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "stability", "plan", "resolve", "paper", "duct", "design",
            "Kernel", "have_core", "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
@@ -182,6 +182,16 @@ plan = _define(
     "``speedup_vs_builtin``, the table ``front`` as NumPy columns (with validate > 0 the table "
     "``validation`` and the list ``front``) and ``infeasible``.", _document,
     python_defaults={"quiet": True})
+resolve = _define(
+    "resolve", "resolve",
+    "``sphdrp resolve``: the physical question in, the answer out. For a kernel and h (``q``, or PySPH's "
+    "``hdx``, or DualSPHysics's ``coefh``), a frequency (Hz) or wavelength (m), a distance (m) or number of "
+    "wavelengths and a phase error (``phase_error_rad``, ``phase_error_deg`` or ``phase_error_percent`` of a "
+    "cycle), the points per wavelength, dx and dt that meet it under a time-step rule (``cfl``, "
+    "``cfl_fraction``, ``dt_rule`` as dt = rule h / c0, or ``dt``), with the stability margin, the limiting "
+    "mechanism and warnings.",
+    "dict\n    ppw, dx, dt, cfl, cfl_max, stability_margin, limiter, phase_error, particle_density, "
+    "neighbour_density, cancellation, window (None values when ``met`` is False) and ``metadata``.", None)
 paper = _define(
     "paper", "paper",
     "``sphdrp paper``: the paper's Figures 2-4 and its stated numbers beside the toolkit's. The files "

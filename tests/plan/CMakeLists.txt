@@ -11,6 +11,7 @@ sphdrp_test_sources(plan
   enumeration_test.cpp
   pareto_test.cpp
   diagnosis_test.cpp
+  resolve_test.cpp
 )
 # Smoke tests of `sphdrp stability` and `sphdrp plan` (exit status and a key of the output).
 if(SPHDRP_CLI_UNDER_TEST)

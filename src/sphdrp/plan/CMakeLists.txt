@@ -6,6 +6,7 @@ add_library(sphdrp_plan
   pareto.cpp
   planner.cpp
   refinement.cpp
+  resolve.cpp
   validation.cpp
 )
 add_library(sphdrp::plan ALIAS sphdrp_plan)

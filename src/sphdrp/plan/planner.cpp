@@ -106,10 +106,11 @@ std::vector<KernelChoice> choices_for(const std::string& name) {
   return out;
 }
 
-double predicted_phase_error(const ModifiedWavenumber& mw, Integrator integrator, double cfl, double kdx_max,
-                             double distance_times_kmax, int samples) {
+BandError band_phase_error(const ModifiedWavenumber& mw, Integrator integrator, double cfl, double kdx_max,
+                           double distance_times_kmax, int samples) {
   if (!(kdx_max > 0.0) || kdx_max > pi + 1e-12)
     throw invalid_input("", fmt::format("kdx_max: {} must be in (0, pi]", kdx_max));
+  BandError out;
   // The band's top: x_end with kbar_eff(x_end) = X (the wavenumber that carries omega_max).
   auto keff = [&](double x) { return fully_discrete_point(mw, integrator, cfl, x).kbar_eff_dx; };
   double lo = 0.0, hi = kdx_max;
@@ -119,7 +120,10 @@ double predicted_phase_error(const ModifiedWavenumber& mw, Integrator integrator
     while (kx < kdx_max) {
       const double xn = std::min(pi, x + step);
       const double kn = xn > x ? keff(xn) : kx;
-      if (!(kn > kx)) return std::numeric_limits<double>::infinity();  // peak passed: not carried
+      if (!(kn > kx)) {  // peak passed: not carried
+        out.error = std::numeric_limits<double>::infinity();
+        return out;
+      }
       x = xn;
       kx = kn;
     }
@@ -130,14 +134,24 @@ double predicted_phase_error(const ModifiedWavenumber& mw, Integrator integrator
     const double mid = 0.5 * (lo + hi);
     (keff(mid) < kdx_max ? lo : hi) = mid;
   }
-  const double x_end = hi;
-  const std::vector<double> x = detail::geometric(std::min(1e-3, x_end / 10), x_end, std::max(samples, 8));
-  double worst = 0.0;
+  out.x_end = hi;
+  const std::vector<double> x = detail::geometric(std::min(1e-3, out.x_end / 10), out.x_end, std::max(samples, 8));
+  double worst = -1.0;
   for (double xi : x) {
     const FullyDiscretePoint p = fully_discrete_point(mw, integrator, cfl, xi);
-    worst = std::max(worst, xi * std::abs(p.phase_velocity - 1.0));
+    const double g = xi * std::abs(p.phase_velocity - 1.0);
+    if (g > worst) {
+      worst = g;
+      out.x_worst = xi;
+    }
   }
-  return distance_times_kmax * worst / kdx_max;
+  out.error = distance_times_kmax * worst / kdx_max;
+  return out;
+}
+
+double predicted_phase_error(const ModifiedWavenumber& mw, Integrator integrator, double cfl, double kdx_max,
+                             double distance_times_kmax, int samples) {
+  return band_phase_error(mw, integrator, cfl, kdx_max, distance_times_kmax, samples).error;
 }
 
 Setting evaluate_setting(const Problem& pr, const KernelChoice& choice, double q, Integrator integrator, double cfl,

@@ -140,7 +140,19 @@ struct PlanResult {
   std::string cost_provenance;
 };
 
-/// E(dx) of one operator (see above), for k_max dx = kdx_max.
+/// E(dx) of one operator (see above) and where it is taken.
+struct BandError {
+  double error = 0.0;    ///< E (rad); infinity when the scheme does not carry omega_max (past kbar_eff's peak)
+  double x_end = 0.0;    ///< k dx of the wave that carries omega_max: kbar_eff(x_end) = kdx_max
+  double x_worst = 0.0;  ///< the sample of k dx <= x_end with the largest x |c_num/c0 - 1|
+};
+
+/// E(dx) for k_max dx = kdx_max: the band's top x_end (bisected to 1e-13), then the largest
+/// x |c_num/c0 - 1| over `samples` geometric samples of (min(1e-3, x_end/10), x_end].
+[[nodiscard]] BandError band_phase_error(const ModifiedWavenumber& mw, Integrator integrator, double cfl,
+                                         double kdx_max, double distance_times_kmax, int samples = 160);
+
+/// band_phase_error(...).error.
 [[nodiscard]] double predicted_phase_error(const ModifiedWavenumber& mw, Integrator integrator, double cfl,
                                            double kdx_max, double distance_times_kmax, int samples = 160);
 
