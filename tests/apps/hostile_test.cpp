@@ -121,6 +121,7 @@ TEST(HostileBattery, EveryNumericOptionRefusesByNameOrRuns) {
     std::string command, option, value, args;
     fs::path out;
     bool must_refuse;
+    std::vector<std::string> excludes;  ///< the field's, spelled as options
   };
   TempDir dir("sphdrp_hostile");
   std::vector<Case> cases;
@@ -130,7 +131,8 @@ TEST(HostileBattery, EveryNumericOptionRefusesByNameOrRuns) {
       std::vector<std::string> values = {"nan", "inf", "-1", "0", "1e308", "99999999999999999999", ""};
       if (f.type == FieldType::reals) values.push_back("1,,2");
       for (const std::string& v : values) {
-        Case k{c.name, option_name(f), v, "", dir.path / ("out" + std::to_string(cases.size())), false};
+        Case k{c.name, option_name(f), v, "", dir.path / ("out" + std::to_string(cases.size())), false, {}};
+        for (const std::string& x : f.excludes) k.excludes.push_back(sphdrp::spell_parameter(x, sphdrp::Spelling::cli));
         k.args = c.name + with_option(c.base, k.option, v) + (c.directory ? " --out " + quote(k.out.string()) : "");
         // No option takes a NaN, an empty text or an empty list item.
         k.must_refuse = v == "nan" || v.empty() || v == "1,,2";
@@ -154,9 +156,14 @@ TEST(HostileBattery, EveryNumericOptionRefusesByNameOrRuns) {
     if (r.status == 0 && !k.must_refuse) continue;  // a valid value, run
     EXPECT_EQ(r.status, 2) << what;
     ASSERT_EQ(err.size(), 1u) << what;
-    // "--opt: ..." or a relation of the option given ("--q-step requires --q-min").
+    // "--opt: ..." or a relation of the option given ("--q-step requires --q-min"), or an
+    // option of the base run that the field excludes ("--frequency excludes --wavelength": a
+    // command whose base must hold one of each group of alternatives, like resolve).
     const std::string head = "sphdrp " + k.command + ": " + k.option;
-    EXPECT_TRUE(err[0].rfind(head + ":", 0) == 0 || err[0].rfind(head + " ", 0) == 0) << what;
+    bool excluded = false;
+    for (const std::string& other : k.excludes)
+      excluded = excluded || err[0] == "sphdrp " + k.command + ": " + other + " excludes " + k.option;
+    EXPECT_TRUE(err[0].rfind(head + ":", 0) == 0 || err[0].rfind(head + " ", 0) == 0 || excluded) << what;
     EXPECT_EQ(r.out, "") << what;
     EXPECT_FALSE(fs::exists(k.out)) << what;
   }

@@ -62,18 +62,17 @@ TEST(PlanEnumeration, ErrorCurveFollowsTheErrorModelAndCheapestXBisectsIt) {
   ASSERT_TRUE(bx);
   const std::size_t j = *detail::largest_meeting(x, e, 0.01, 0.1);
   EXPECT_GE(bx->first, x[j]);
-  EXPECT_LT(bx->first, x[j + 1]);
   EXPECT_LE(bx->second, 0.1);
   EXPECT_EQ(bx->second, predicted_phase_error(mw, Integrator::leapfrog, cfl, bx->first, dk));
-  // 12 halvings of the sample interval: the bracket's upper end, a step of 1/4096 of it above,
-  // fails E, unless it is still the next sample (which the grid's upper bound failed).
-  const double step = (x[j + 1] - x[j]) / 4096.0;
-  const double above = bx->first + step;
-  if (std::abs(above - x[j + 1]) > 1e-9 * x[j + 1])
-    EXPECT_GT(predicted_phase_error(mw, Integrator::leapfrog, cfl, above, dk), 0.1);
-  else
-    EXPECT_GT(e[j + 1], 0.1);
-  EXPECT_NEAR(std::fmod((bx->first - x[j]) / step + 0.5, 1.0) - 0.5, 0.0, 1e-9);  // on the bisection's lattice
+  // Converged on the exact E, not stopped at the grid's upper bound (issue 15): the grid fails
+  // at x[j + 1], the exact E still meets there (the upper bound is r^3 = 16 % high), and the
+  // answer is the exact crossing to a relative 1e-7, past x[j + 1].
+  EXPECT_GT(e[j + 1], 0.1);
+  EXPECT_LE(predicted_phase_error(mw, Integrator::leapfrog, cfl, x[j + 1], dk), 0.1);
+  EXPECT_GT(bx->first, x[j + 1]);
+  EXPECT_GT(predicted_phase_error(mw, Integrator::leapfrog, cfl, bx->first * (1 + 2e-7), dk), 0.1);
+  for (std::size_t i = j; i < x.size() && x[i] <= bx->first; ++i)
+    EXPECT_LE(predicted_phase_error(mw, Integrator::leapfrog, cfl, x[i], dk), 0.1) << "x " << x[i];
   EXPECT_FALSE(detail::cheapest_x(mw, Integrator::leapfrog, cfl, x, e, 0.01, 1e-12, dk, 160));
 }
 

@@ -238,8 +238,8 @@ void validate(const PlanRequest& req) {
     if (i != "leapfrog" && i != "rk4")
       throw invalid_input("integrators", fmt::format("unknown '{}'; valid: leapfrog, rk4", i));
   if (req.length) require_finite_positive("length", *req.length);
-  require_finite_positive("width", req.width);
-  require_finite_positive("depth", req.depth);
+  if (req.width) require_finite_positive("width", *req.width);
+  if (req.depth) require_finite_positive("depth", *req.depth);
   if (req.time_span) require_finite_positive("time_span", *req.time_span);
   if (req.max_cfl_fraction &&
       (!std::isfinite(*req.max_cfl_fraction) || !(*req.max_cfl_fraction >= 1e-6) || !(*req.max_cfl_fraction <= 1.0)))
@@ -268,8 +268,10 @@ Document plan(const PlanRequest& req, const std::string& command_line) {
   problem.max_phase_error = *req.max_phase_error;
   problem.lattice = lattice.kind();
   problem.length = req.length.value_or(0.0);
-  problem.width = req.width;
-  problem.depth = req.depth;
+  // The paper's duct (0.3 m across) when the user gives no cross-section.
+  constexpr double paper_duct = 0.3;
+  problem.width = req.width.value_or(paper_duct);
+  problem.depth = req.depth.value_or(paper_duct);
   problem.time_span = req.time_span.value_or(0.0);
   problem.direction = req.direction;
   if (req.walls) problem.walls = *req.walls;
@@ -293,8 +295,28 @@ Document plan(const PlanRequest& req, const std::string& command_line) {
     po.cost.provenance = fmt::format("given: t_particle = {} s, t_pair = {} s", po.cost.t_particle, po.cost.t_pair);
   const plan::PlanResult r = plan::make_plan(problem, po);
 
+  // The domain the cost model counts, first: given, or the default it fell back on.
+  const int dim = lattice.dim();
+  const double length = problem.length > 0 ? problem.length : problem.distance;
+  std::string domain = fmt::format("{} m{}", length, problem.length > 0 ? "" : " (length not given: the distance)");
+  std::vector<std::string> defaulted;
+  if (dim >= 2) {
+    domain += fmt::format(" x {} m", problem.width);
+    if (!req.width) defaulted.push_back("width");
+  }
+  if (dim >= 3) {
+    domain += fmt::format(" x {} m", problem.depth);
+    if (!req.depth) defaulted.push_back("depth");
+  }
+  if (!defaulted.empty())
+    domain += fmt::format(" ({} not given: the paper's {} m duct)",
+                          defaulted.size() == 1 ? defaulted[0] : defaulted[0] + " and " + defaulted[1], paper_duct);
+  if (dim == 2 && problem.lattice == LatticeKind::square)
+    domain += problem.walls ? ", mirror walls across" : ", no walls";
+
   Document doc;
-  doc.metadata = metadata_json(
+  doc.metadata = Json{{"domain", domain}};
+  doc.metadata.update(metadata_json(
       command_line, Json{{"error_model",
                           "E(dx) = max over 0 < omega <= 2 pi fmax of D |k(omega) - omega/c0|, k(omega) the "
                           "wavenumber with which the fully discrete scheme (acoustic symbol along x times the "
@@ -306,7 +328,23 @@ Document plan(const PlanRequest& req, const std::string& command_line) {
                           "(mirror walls fold a support wider than the duct), steps = ceil(T / dt), dt = C dx / c0, "
                           "stages: leapfrog 1, rk4 4"},
                          {"cost_provenance", r.cost_provenance},
-                         {"cfl", "C = c0 dt / dx, a fraction of the exact stability limit (sphdrp stability)"}});
+                         {"cfl", "C = c0 dt / dx, a fraction of the exact stability limit (sphdrp stability)"},
+                         {"front",
+                          "filtered on the grid's upper bounds of E; every setting listed (and the recommendation) "
+                          "carries its exact E(dx), its dx refined by bisection of the exact E"},
+                         {"units", Json{{"fmax", "Hz"},
+                                        {"c0", "m/s"},
+                                        {"distance", "m"},
+                                        {"max_phase_error", "rad"},
+                                        {"predicted_error", "rad"},
+                                        {"dx", "m"},
+                                        {"dt", "s"},
+                                        {"domain_measure", dim == 1 ? "m" : fmt::format("m^{}", dim)},
+                                        {"time_span", "s"},
+                                        {"predicted_wall_s", "s"}}}}));
+  if (!defaulted.empty())
+    add_warning(doc,
+                fmt::format("domain {}: give --width{} for your geometry", domain, dim >= 3 ? " and --depth" : ""));
   const auto& p = r.problem;
   doc.fields = Json{{"fmax", p.fmax},
                     {"c0", p.c0},
@@ -445,10 +483,16 @@ const FieldTable<PlanRequest>& plan_fields() {
          .default_note = "`distance`"},
         [](auto& r) -> auto& { return r.length; });
     add(
-        {.name = "width", .help = "domain width (m; 2D, 3D)", .range = "finite, in [1e-12, 1e12]"},
+        {.name = "width",
+         .help = "domain width (m; 2D, 3D)",
+         .range = "finite, in [1e-12, 1e12]",
+         .default_note = "the paper's 0.3 m duct, named in the output's first line"},
         [](auto& r) -> auto& { return r.width; });
     add(
-        {.name = "depth", .help = "domain depth (m; 3D)", .range = "finite, in [1e-12, 1e12]"},
+        {.name = "depth",
+         .help = "domain depth (m; 3D)",
+         .range = "finite, in [1e-12, 1e12]",
+         .default_note = "0.3 m, named in the output's first line"},
         [](auto& r) -> auto& { return r.depth; });
     add(
         {.name = "walls",

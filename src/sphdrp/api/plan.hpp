@@ -40,11 +40,13 @@ struct PlanRequest {
   std::optional<int> dim;                 ///< 1..3; default 2, or the lattice's dimension
   std::optional<std::string> lattice;     ///< line|square|hex|cubic; default by dim
   std::optional<double> length;           ///< domain length along the propagation (m); default distance
-  double width = 0.3;                     ///< domain width (m; 2D, 3D), > 0
-  double depth = 0.3;                     ///< domain depth (m; 3D), > 0
-  std::optional<double> time_span;        ///< simulated time (s); default distance / c0
-  Vec3 direction{1.0, 0.0, 0.0};          ///< propagation direction (Problem::direction)
-  std::optional<bool> walls;  ///< 2D square: the duct's mirror walls at y = 0, width (default: the planner's)
+  /// Domain width (m; 2D, 3D), > 0; unset: the paper's 0.3 m duct, which the output's first
+  /// line (metadata "domain") and a warning name.
+  std::optional<double> width;
+  std::optional<double> depth;      ///< domain depth (m; 3D), > 0; unset: 0.3 m, named likewise
+  std::optional<double> time_span;  ///< simulated time (s); default distance / c0
+  Vec3 direction{1.0, 0.0, 0.0};    ///< propagation direction (Problem::direction)
+  std::optional<bool> walls;        ///< 2D square: the duct's mirror walls at y = 0, width (default: the planner's)
 
   // ---- plan::PlanOptions ----------------------------------------------------------------
   std::vector<std::string> kernels;  ///< built-in names and kernel files *.json; default cubic, quintic, wendland_c2

@@ -122,9 +122,12 @@ void validate(const ResolveRequest& req) {
   positive("distance", req.distance);
   positive("wavelengths", req.wavelengths);
   require_finite_positive("c0", req.c0);
-  positive("phase_error_rad", req.phase_error_rad);
-  positive("phase_error_deg", req.phase_error_deg);
-  positive("phase_error_percent", req.phase_error_percent);
+  // Bounded, so that the error in rad (the library's max_phase_error) is a finite number.
+  for (const auto& [name, v] :
+       {std::pair{"phase_error_rad", req.phase_error_rad}, std::pair{"phase_error_deg", req.phase_error_deg},
+        std::pair{"phase_error_percent", req.phase_error_percent}})
+    if (v && (!std::isfinite(*v) || !(*v > 0) || *v > 1e12))
+      throw invalid_input(name, fmt::format("{} must be finite and in (0, 1e12]", *v));
   if (req.amplitude_error_percent && (!std::isfinite(*req.amplitude_error_percent) ||
                                       !(*req.amplitude_error_percent > 0) || !(*req.amplitude_error_percent < 100)))
     throw invalid_input("amplitude_error_percent",
@@ -448,21 +451,21 @@ const FieldTable<ResolveRequest>& resolve_fields() {
     add(
         {.name = "phase_error_rad",
          .help = "largest phase error over the distance (rad)",
-         .range = "> 0",
+         .range = "in (0, 1e12]",
          .excludes = {"phase_error_deg", "phase_error_percent"},
          .default_note = "one of the three phase_error options is required"},
         [](auto& r) -> auto& { return r.phase_error_rad; });
     add(
         {.name = "phase_error_deg",
          .help = "largest phase error over the distance (degrees)",
-         .range = "> 0",
+         .range = "in (0, 1e12]",
          .excludes = {"phase_error_rad", "phase_error_percent"},
          .default_note = "see `phase_error_rad`"},
         [](auto& r) -> auto& { return r.phase_error_deg; });
     add(
         {.name = "phase_error_percent",
          .help = "largest phase error over the distance (percent of a cycle: 1 = 2 pi / 100 rad)",
-         .range = "> 0",
+         .range = "in (0, 1e12]",
          .excludes = {"phase_error_rad", "phase_error_deg"},
          .default_note = "see `phase_error_rad`"},
         [](auto& r) -> auto& { return r.phase_error_percent; });

@@ -110,10 +110,22 @@ std::optional<std::pair<double, double>> cheapest_x(const ModifiedWavenumber& mw
                                                     double kdx_min, double e_max, double dk, int samples) {
   const std::optional<std::size_t> jbest = largest_meeting(x, error, kdx_min, e_max);
   if (!jbest) return std::nullopt;
-  double lo = x[*jbest], elo = error[*jbest];
-  if (*jbest + 1 < x.size()) {
-    double hi = x[*jbest + 1];
-    for (int it = 0; it < 12; ++it) {
+  // The grid's E is an upper bound (its band ends at the sample past x_end, error_curve), so
+  // the exact E (predicted_phase_error) may meet e_max at the next samples too: walk on with
+  // the exact E while it meets, then bisect the interval to the first failing sample to a
+  // relative 1e-7 (stopping at the grid's upper bound cost up to 8 % in X, issue 15).
+  std::size_t j = *jbest;
+  double lo = x[j], elo = error[j];
+  while (j + 1 < x.size()) {
+    const double e = predicted_phase_error(mw, integ, cfl, x[j + 1], dk, samples);
+    if (!(e <= e_max)) break;
+    ++j;
+    lo = x[j];
+    elo = e;
+  }
+  if (j + 1 < x.size()) {
+    double hi = x[j + 1];
+    for (int it = 0; it < 60 && hi - lo > 1e-7 * lo; ++it) {
       const double mid = 0.5 * (lo + hi);
       const double e = predicted_phase_error(mw, integ, cfl, mid, dk, samples);
       if (e <= e_max) {

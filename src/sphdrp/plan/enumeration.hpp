@@ -69,8 +69,10 @@ void run_on_threads(unsigned threads, std::size_t items, Work& work) {
                                                          double kdx_min, double e_max);
 
 /// Cheapest X (largest k_max dx) with E(X) <= e_max for one (operator, integrator, C): the
-/// largest sample meeting it (largest_meeting), then 12 bisections of E (predicted_phase_error)
-/// towards the next sample. (X, E(X)), or nothing when no sample meets e_max.
+/// largest sample meeting it on the grid's upper bound (largest_meeting), then the following
+/// samples while the exact E (predicted_phase_error) meets it, then bisection of the exact E
+/// towards the first failing sample to a relative 1e-7. (X, E(X)), or nothing when no sample
+/// meets e_max.
 [[nodiscard]] std::optional<std::pair<double, double>> cheapest_x(const ModifiedWavenumber& mw, Integrator integrator,
                                                                   double cfl, const std::vector<double>& x,
                                                                   const std::vector<double>& error, double kdx_min,

@@ -35,11 +35,20 @@ std::vector<Setting> grid_front(const Enumeration& en) {
         points.push_back({en.setting(cb, en.x[j], cb.error[j]).predicted_wall_s, cb.error[j], candidates.size()});
         candidates.push_back({&cb, j});
       }
-  std::vector<Setting> front;
+  // The grid's errors are upper bounds (error_curve); the settings kept carry their exact E
+  // (predicted_phase_error), filtered again so that the front stays a front in the exact E.
+  std::vector<Setting> exact;
+  std::vector<FrontPoint> exact_points;
   for (std::size_t i : pareto_front(std::move(points), two_pi)) {
     const Candidate& c = candidates[i];
-    front.push_back(en.setting(*c.cb, en.x[c.j], c.cb->error[c.j]));
+    const Operator& o = en.ops[c.cb->op];
+    const double e = predicted_phase_error(*o.mw, c.cb->integrator, c.cb->cfl, en.x[c.j], en.dk, en.options.samples);
+    exact_points.push_back({0.0, e, exact.size()});
+    exact.push_back(en.setting(*c.cb, en.x[c.j], e));
+    exact_points.back().wall = exact.back().predicted_wall_s;
   }
+  std::vector<Setting> front;
+  for (std::size_t i : pareto_front(std::move(exact_points), two_pi)) front.push_back(exact[i]);
   return front;
 }
 

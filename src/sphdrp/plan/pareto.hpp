@@ -24,7 +24,9 @@ struct FrontPoint {
 [[nodiscard]] std::vector<std::size_t> pareto_front(std::vector<FrontPoint> points, std::optional<double> max_error);
 
 /// The front of the enumeration's grid: every combination at every enumerated X, filtered with
-/// errors beyond a full cycle (2 pi rad, which carry no information) left off.
+/// errors beyond a full cycle (2 pi rad, which carry no information) left off. Filtered on the
+/// grid's upper bounds of E; each setting kept carries its exact E (predicted_phase_error) and
+/// the result is filtered again on those.
 [[nodiscard]] std::vector<Setting> grid_front(const Enumeration& en);
 
 /// Keeps a front readable: at most ~60 settings, thinned evenly (by index) when longer, always
