@@ -191,7 +191,10 @@ resolve = _define(
     "``cfl_fraction``, ``dt_rule`` as dt = rule h / c0, or ``dt``), with the stability margin, the limiting "
     "mechanism and warnings.",
     "dict\n    ppw, dx, dt, cfl, cfl_max, stability_margin, limiter, phase_error, particle_density, "
-    "neighbour_density, cancellation, window (None values when ``met`` is False) and ``metadata``.", None)
+    "neighbour_density, cancellation, window (None values when ``met`` is False) and ``metadata``.", None,
+    ">>> import sphdrp\n>>> r = sphdrp.resolve(kernel='wendland_c2', hdx=1.3, correction='first-moment',\n"
+    "...                    frequency=2000.0, wavelengths=20.0, phase_error_percent=1.0, dt_rule=0.25)\n"
+    ">>> round(r['ppw'], 1), r['limiter']\n(135.9, 'kernel')")
 paper = _define(
     "paper", "paper",
     "``sphdrp paper``: the paper's Figures 2-4 and its stated numbers beside the toolkit's. The files "

@@ -147,6 +147,25 @@ TEST(PlanApi, TheCommandLinePrintsTheApiDocument) {
   EXPECT_TRUE(IsNear(rec["ppw"].get<double>(), 2 * std::numbers::pi / rec["kdx_max"].get<double>(), 0, 1e-12));
 }
 
+TEST(PlanApi, TheDomainIsNamedFirstGivenOrDefaulted) {
+  // Issue 15: the cost model's domain is stated in the output's first line: the paper's 0.3 m
+  // duct when no --width is given (with a warning), the given width otherwise.
+  PlanRequest req = small_plan();
+  req.refine = false;
+  const Document fallback = plan(req, "test");
+  EXPECT_TRUE(StartsWith(render(fallback, Format::csv),
+                         "# domain: 17 m (length not given: the distance) x 0.3 m (width not given: the paper's "
+                         "0.3 m duct), mirror walls across\n"));
+  ASSERT_EQ(fallback.warnings.size(), 1u);
+  EXPECT_NE(fallback.warnings[0].find("give --width"), std::string::npos);
+  req.width = 1.5;
+  req.length = 20.0;
+  const Document given = plan(req, "test");
+  EXPECT_TRUE(StartsWith(render(given, Format::csv), "# domain: 20 m x 1.5 m, mirror walls across\n"));
+  EXPECT_TRUE(given.warnings.empty());
+  EXPECT_EQ(given.metadata.begin().key(), "domain");
+}
+
 TEST(PlanApi, ChecksNameTheOptionFirst) {
   auto message = [](auto&& edit) {
     PlanRequest req = small_plan();

@@ -139,6 +139,26 @@ TEST(Resolve, ASmallKFloorAboveTheTargetMeetsAtNoDx) {
   EXPECT_LT(std::abs(*q1 - 1.02), 0.5);
 }
 
+TEST(Resolve, AnAmplitudeTargetBindsOnlyForTheDampingIntegrator) {
+  // RK4 damps (|lambda| < 1): 1e-5 of the amplitude over 20 wavelengths needs a finer dx than
+  // the phase error; the leapfrog below its limit does not damp at all.
+  const Scheme s("wendland_c2", 1.3, Correction::first_moment);
+  ResolveProblem p = issue_problem(StepRule::cfl_fraction, 0.99, Integrator::rk4);
+  const ResolveAnswer phase_only = resolve_scheme(s.op, s.lattice, along_x, p);
+  p.max_amplitude_error = 1e-5;
+  const ResolveAnswer both = resolve_scheme(s.op, s.lattice, along_x, p);
+  ASSERT_TRUE(both.met);
+  EXPECT_EQ(both.limiter, "integrator (amplitude)");
+  EXPECT_GT(both.ppw, 1.2 * phase_only.ppw);
+  EXPECT_NEAR(both.amplitude_error, 1e-5, 1e-8);
+  EXPECT_LT(both.phase_error, p.max_phase_error);
+  ResolveProblem lf = issue_problem(StepRule::cfl_fraction, 0.99);
+  lf.max_amplitude_error = 1e-5;
+  const ResolveAnswer leapfrog = resolve_scheme(s.op, s.lattice, along_x, lf);
+  EXPECT_EQ(leapfrog.amplitude_error, 0.0);
+  EXPECT_NE(leapfrog.limiter, "integrator (amplitude)");
+}
+
 TEST(Resolve, UnstableTimeStepsAreRefusedOnTheirOption) {
   const Scheme s("wendland_c2", 1.3, Correction::first_moment);
   auto run = [&](ResolveProblem p) { (void)resolve_scheme(s.op, s.lattice, along_x, p); };
