@@ -23,8 +23,8 @@ from ._result import Result  # noqa: E402
 
 Result.__module__ = "sphdrp"  # shown as sphdrp.Result (help, signatures)
 
-__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "stability", "plan", "paper", "duct", "design",
-           "Kernel", "Result", "have_core", "cli_path", "__version__"]
+__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "stability", "plan", "resolve", "paper", "duct",
+           "design", "Kernel", "Result", "have_core", "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
 
@@ -221,6 +221,19 @@ plan = _define(
           "correction", "q", "integrator", "cfl", "cfl_fraction", "cfl_limit", "kdx_max", "ppw", "dx", "dt",
           "neighbours", "lattice_neighbours", "particles", "steps", "small_k_slope", "predicted_error",
           "predicted_wall_s", "front", "infeasible", "floor_error", "reason"))
+resolve = _define(
+    "resolve", "resolve",
+    "``sphdrp resolve``: the physical question in, the answer out. For a kernel and h (``q``, or PySPH's "
+    "``hdx``, or DualSPHysics's ``coefh``), a frequency (Hz) or wavelength (m), a distance (m) or number of "
+    "wavelengths and a phase error (``phase_error_rad``, ``phase_error_deg`` or ``phase_error_percent`` of a "
+    "cycle), the points per wavelength, dx and dt that meet it under a time-step rule (``cfl``, "
+    "``cfl_fraction``, ``dt_rule`` as dt = rule h / c0, or ``dt``), with the stability margin, the limiting "
+    "mechanism and warnings.",
+    "ppw, dx, dt, cfl, cfl_max, stability_margin, limiter, phase_error, particle_density, "
+    "neighbour_density, cancellation, window (None values when ``met`` is False) and ``metadata``.", None,
+    ">>> import sphdrp\n>>> r = sphdrp.resolve(kernel='wendland_c2', hdx=1.3, correction='first-moment',\n"
+    "...                    frequency=2000.0, wavelengths=20.0, phase_error_percent=1.0, dt_rule=0.25)\n"
+    ">>> round(r['ppw'], 1), r['limiter']\n(135.9, 'kernel')")
 paper = _define(
     "paper", "paper",
     "``sphdrp paper``: the paper's Figures 2-4 and its stated numbers beside the toolkit's. The files "
