@@ -41,7 +41,7 @@ try:
 except ImportError:
     _build_info = None
 
-__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "stability", "plan", "paper", "duct", "design",
+__all__ = ["kernels", "kernels_eval", "kernels_conventions", "kernels_convert", "kernels_export", "curve", "kstar", "sweep", "stability", "plan", "paper", "duct", "design",
            "Kernel", "have_core", "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
@@ -146,6 +146,36 @@ kernels_eval = _define(
     "``sphdrp kernels eval``: the normalised kernel W(r = q, h = 1) and dW/dr at the given q.",
     "dict\n    NumPy columns q, w, dwdq (also under ``samples``) and ``metadata``.", _document,
     ">>> import sphdrp\n>>> sphdrp.kernels_eval(kernel='cubic', dim=1, at=[0.0])['w'][0]\n0.6666666666666666")
+kernels_conventions = _define(
+    "kernels conventions", "kernels_conventions",
+    "``sphdrp kernels conventions``: the smoothing-length conventions of PySPH (``hdx``), DualSPHysics "
+    "(``coefh``, ``hdp``) and SPlisHSPlasH (support radius) beside sphdrp's q = h/dx, and each built-in "
+    "kernel's name in those codes.",
+    "dict\n    Columns kernel, kappa, pysph_1d, pysph_2d_3d, dualsphysics_2d_3d, splishsplash_2d, "
+    "splishsplash_3d, notes (also under ``kernels``), the definitions h_sphdrp, h_pysph, h_dualsphysics, "
+    "h_splishsplash and ``metadata``.", _document,
+    ">>> import sphdrp\n>>> str(sphdrp.kernels_conventions()['pysph_2d_3d'][2])\n'WendlandQuintic'")
+kernels_convert = _define(
+    "kernels convert", "kernels_convert",
+    "``sphdrp kernels convert``: one smoothing length in every code's convention (sphdrp q, PySPH hdx, "
+    "DualSPHysics coefh and hdp, SPlisHSPlasH support radius) and the kernel's name in each code. Give "
+    "exactly one of ``q``, ``hdx``, ``coefh``, ``hdp``, ``support_radius``.",
+    "dict\n    kernel, dim, kappa, given, q, support_radius_dx, pysph_class, pysph_hdx, pysph_radius_scale, "
+    "dualsphysics_kernel, dualsphysics_coefh (None in 1D), dualsphysics_hdp, splishsplash_kernel, "
+    "splishsplash_support_radius_dx, splishsplash_support_radius_particle_radii, splishsplash_default_q, "
+    "notes and ``metadata``.", None,
+    ">>> import sphdrp\n>>> round(sphdrp.kernels_convert(kernel='wendland_c2', q=1.3, dim=2)"
+    "['dualsphysics_coefh'], 6)\n0.919239")
+kernels_export = _define(
+    "kernels export", "kernels_export",
+    "``sphdrp kernels export``: a kernel (built-in or a kernel file) as code for other SPH codes: ``pysph`` "
+    "a Python file with one class in the form of PySPH's kernels (``Kernel(dim=D)``, ``kernel(xij, rij, h)``, "
+    "``gradient(xij, rij, h, grad)``, ``dwdq``, ``gradient_h``, ``get_deltap()``, ``radius_scale``), ``c`` a "
+    "self-contained C header, ``csv`` the table q, w, dwdq. With ``out`` the file is written (atomically).",
+    "dict\n    ``text`` (the file's contents), ``format``, ``name`` (the class name or C prefix) and ``out``.",
+    None,
+    ">>> import sphdrp\n>>> 'class SphdrpCubic(object)' in sphdrp.kernels_export(kernel='cubic', "
+    "format='pysph')['text']\nTrue")
 curve = _define(
     "curve", "curve",
     "``sphdrp curve``: the modified wavenumber kbar dx against k dx (Eq. 20), with the phase and group "

@@ -23,6 +23,7 @@
 #include "sphdrp/api/analysis.hpp"
 #include "sphdrp/api/design.hpp"
 #include "sphdrp/api/duct.hpp"
+#include "sphdrp/api/kernel_export.hpp"
 #include "sphdrp/api/output.hpp"
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
@@ -182,6 +183,32 @@ const std::map<std::string, Command>& commands() {
                                                [](const api::KernelEvalRequest& r, const std::string& cl) {
                                                  return api::kernel_eval_document(r, api::kernel_eval(r), cl);
                                                }));
+    m.emplace("kernels conventions", document_command(api::kernel_conventions_fields(), "kernels_conventions",
+                                                      [](const api::KernelConventionsRequest&, const std::string& cl) {
+                                                        return api::kernel_conventions_document(cl);
+                                                      }));
+    m.emplace("kernels convert", document_command(api::kernel_convert_fields(), "kernels_convert",
+                                                  [](const api::KernelConvertRequest& r, const std::string& cl) {
+                                                    return api::kernel_convert_document(api::kernel_convert(r), cl);
+                                                  }));
+    m.emplace("kernels export", Command{api::kernel_export_fields().infos(), [](const Given& given) -> py::object {
+                                          api::KernelExportRequest req;
+                                          api::kernel_export_fields().apply(req, given);
+                                          std::optional<api::KernelExport> e;
+                                          {
+                                            py::gil_scoped_release release;
+                                            e.emplace(api::kernel_export(req, python_call("kernels_export", given)));
+                                            if (!req.out.empty())
+                                              api::write_output(e->text, req.out);  // atomically, as the CLI
+                                          }
+                                          py::dict d;
+                                          d["text"] = e->text;
+                                          d["format"] = e->format;
+                                          d["name"] = e->name;
+                                          d["out"] =
+                                              req.out.empty() ? py::object(py::none()) : py::object(py::str(req.out));
+                                          return d;
+                                        }});
     m.emplace("curve",
               document_command(api::curve_fields(), "curve", [](const api::CurveRequest& r, const std::string& cl) {
                 return api::curve_document(api::curve(r), cl);

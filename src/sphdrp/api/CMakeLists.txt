@@ -3,6 +3,7 @@
 add_library(sphdrp_api
   analysis.cpp
   design.cpp
+  kernel_export.cpp
   duct.cpp
   output.cpp
   document.cpp

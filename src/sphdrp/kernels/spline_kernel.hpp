@@ -42,6 +42,9 @@ class QuinticHermiteSpline {
 
   [[nodiscard]] const HermiteKnots& knots() const { return knots_; }
   [[nodiscard]] double last_knot() const { return knots_.t.back(); }
+  /// Monomial coefficients a_0..a_5 in u = (q - t_i)/L of each segment i: what eval() sums, for
+  /// code that must evaluate the spline the same way (`sphdrp kernels export`).
+  [[nodiscard]] const std::vector<std::array<double, 6>>& coefficients() const { return coef_; }
   /// d-th derivative (0, 1, 2) at q; zero outside [t_0, t_n).
   [[nodiscard]] double eval(double q, int derivative) const;
   /// int_0^kappa w(t) t^(d-1) dt, exact up to rounding (d = 1, 2, 3).
