@@ -22,6 +22,7 @@
 #include "sphdrp/acoustics/duct_config.hpp"
 #include "sphdrp/api/analysis.hpp"
 #include "sphdrp/api/design.hpp"
+#include "sphdrp/api/kernel_export.hpp"
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
 #include "sphdrp/api/stability.hpp"
@@ -43,6 +44,9 @@ struct Table {
 std::vector<Table> tables() {
   namespace api = sphdrp::api;
   return {{"kernels eval", api::kernel_eval_fields().infos(), true},
+          {"kernels conventions", api::kernel_conventions_fields().infos(), true},
+          {"kernels convert", api::kernel_convert_fields().infos(), true},
+          {"kernels export", api::kernel_export_fields().infos(), false},
           {"curve", api::curve_fields().infos(), true},
           {"kstar", api::kstar_fields().infos(), true},
           {"sweep", api::sweep_fields().infos(), true},

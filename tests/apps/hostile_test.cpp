@@ -29,6 +29,7 @@
 #include "sphdrp/acoustics/duct_config.hpp"
 #include "sphdrp/api/analysis.hpp"
 #include "sphdrp/api/design.hpp"
+#include "sphdrp/api/kernel_export.hpp"
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
 #include "sphdrp/api/stability.hpp"
@@ -55,6 +56,8 @@ std::vector<HostileCommand> hostile_commands() {
   namespace api = sphdrp::api;
   return {
       {"kernels eval", api::kernel_eval_fields().infos(), {"--kernel", "cubic", "--at", "0.5"}},
+      {"kernels convert", api::kernel_convert_fields().infos(), {"--kernel", "cubic"}},
+      {"kernels export", api::kernel_export_fields().infos(), {"--kernel", "cubic", "--format", "csv"}},
       {"curve", api::curve_fields().infos(), {"--q", "1.02"}},
       {"kstar", api::kstar_fields().infos(), {"--q", "1.02"}},
       {"sweep", api::sweep_fields().infos(), {"--q-min", "1", "--q-max", "1.1", "--q-step", "0.05", "--quiet"}},

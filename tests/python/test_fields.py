@@ -10,7 +10,8 @@ import pytest
 
 from conftest import run_cli
 
-COMMANDS = {"kernels_eval": "kernels eval", "curve": "curve", "kstar": "kstar", "sweep": "sweep",
+COMMANDS = {"kernels_eval": "kernels eval", "kernels_conventions": "kernels conventions",
+            "kernels_convert": "kernels convert", "kernels_export": "kernels export", "curve": "curve", "kstar": "kstar", "sweep": "sweep",
             "stability": "stability", "plan": "plan", "paper": "paper", "design": "design", "duct": "duct"}
 PYTHON_DEFAULTS = {name: {"quiet": True} for name in ("design", "duct", "kstar", "sweep", "plan")}
 
@@ -51,7 +52,7 @@ def test_cli_help_offers_the_same_options(sp, cli, name):
     for f in sp._core.fields(command):
         opt = f["name"].replace("_", "-")
         expected.add(f"--no-{opt}" if f["negated"] else f"--{opt}")
-    expected -= {"--out"}
+    expected -= {"--out", "--format"}  # kernels export has its own --format (pysph, c, csv)
     assert listed == expected
 
 
