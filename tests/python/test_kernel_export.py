@@ -195,3 +195,26 @@ def test_bindings_export_and_convert(sp, cli, tmp_path):
         sp.kernels_convert(kernel="cubic", q=1.0, hdx=1.0)
     t = sp.kernels_conventions()
     assert list(t["kernel"])[:3] == ["cubic", "quintic", "wendland_c2"]
+
+
+def test_pysph_code_generator_translates_the_class(exported):
+    """PySPH compiles a kernel through compyle's CythonGenerator (pysph/sph/
+    acceleration_eval_cython_helper.py): the exported class must come out as a typed extension
+    class with PySPH's C signatures. Skipped where compyle is not importable (it is not packaged
+    for Debian; checked by hand with its sources, and the result compiled with Cython, on
+    2026-12-21: the compiled class built as Cls(**kernel.__dict__) gave the Python class's values
+    bit for bit)."""
+    cython_generator = pytest.importorskip("compyle.cython_generator")
+    for kernel, cls, dims in CASES:
+        k = exported[kernel][1](dim=dims[-1])
+        g = cython_generator.CythonGenerator()
+        g.parse(k)
+        code = g.get_code()
+        assert f"cdef class {cls}:" in code
+        for line in ("cdef public long dim", "cdef public double fac", "cdef public double radius_scale",
+                     "double kernel(self, double* xij, double rij, double h)",
+                     "double dwdq(self, double rij, double h)",
+                     "void gradient(self, double* xij, double rij, double h, double* grad)",
+                     "double gradient_h(self, double* xij, double rij, double h)",
+                     "double get_deltap(self)"):
+            assert line in code, (cls, line)
