@@ -2,7 +2,8 @@
 // and of a designed kernel, compiled with the system C compiler, evaluates as `sphdrp kernels
 // eval` (1e-12, absolute near zeros) in every dimension they are defined in, zero outside the
 // support; conversions between the codes' smoothing lengths round-trip; the csv export is the
-// eval table; bad input is refused with one line naming the option, exit 2, no file.
+// eval table; bad input is refused with one line naming the option, exit 2, no file (numbers out
+// of range: the hostile battery, hostile_test.cpp, which lists these commands).
 // The Python export against `sphdrp kernels eval` and a PySPH interface spec:
 // tests/python/test_kernel_export.py.
 
@@ -265,14 +266,11 @@ TEST(KernelExportRefuses, BadInputByNameWithNoOutput) {
       {"kernels export --kernel cubic --format csv --name k --out " + out, "--name"},
       {"kernels export --kernel cubic --format pysph --dim 2 --out " + out, "--dim"},
       {"kernels export --kernel cubic --format c --n 10 --out " + out, "--n"},
-      {"kernels export --kernel cubic --format csv --n 1 --out " + out, "--n"},
       {"kernels export --kernel " + shell_arg(data_kernel("drp_square_abs")) + " --format csv --dim 3 --out " + out,
        "--kernel"},
       {"kernels convert --kernel cubic", "--q"},
       {"kernels convert --kernel cubic --q 1.3 --hdx 1.3", "--q"},
       {"kernels convert --kernel cubic --coefh 0.9 --dim 1", "--coefh"},
-      {"kernels convert --kernel cubic --q 2e6", "--q"},
-      {"kernels convert --kernel cubic --support-radius -2", "--support-radius"},
       {"kernels convert --kernel " + shell_arg(data_kernel("drp_square_abs")) + " --dim 1", "--kernel"},
   };
   for (const auto& [args, option] : cases) {
