@@ -18,5 +18,6 @@ if(TARGET sphdrp_cli_tests)
     progress_cli_test.cpp
     hostile_test.cpp
     units_test.cpp
+    kernel_export_test.cpp
   )
 endif()
