@@ -21,6 +21,7 @@
 #include "common/test_support.hpp"
 #include "sphdrp/acoustics/duct_config.hpp"
 #include "sphdrp/api/analysis.hpp"
+#include "sphdrp/api/converge.hpp"
 #include "sphdrp/api/design.hpp"
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
@@ -48,6 +49,7 @@ std::vector<Table> tables() {
           {"sweep", api::sweep_fields().infos(), true},
           {"stability", api::stability_fields().infos(), true},
           {"plan", api::plan_fields().infos(), true},
+          {"converge", api::converge_fields().infos(), true},
           {"paper", api::paper_fields().infos(), false},
           {"design", api::design_fields().infos(), false},
           {"duct", sphdrp::acoustics::duct_fields().infos(), false}};

@@ -28,6 +28,7 @@
 #include "common/temp_files.hpp"
 #include "sphdrp/acoustics/duct_config.hpp"
 #include "sphdrp/api/analysis.hpp"
+#include "sphdrp/api/converge.hpp"
 #include "sphdrp/api/design.hpp"
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
@@ -69,6 +70,9 @@ std::vector<HostileCommand> hostile_commands() {
        {"--length", "0.6", "--height", "0.3", "--t-end", "1e-3", "--quiet"},
        true},
       {"paper", api::paper_fields().infos(), {"--q-step", "0.1", "--n", "20"}, true},
+      {"converge",
+       api::converge_fields().infos(),
+       {"--dx-max", "0.1", "--levels", "2", "--length", "0.6", "--height", "0.3", "--t-end", "1e-3", "--quiet"}},
   };
 }
 

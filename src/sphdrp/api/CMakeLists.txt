@@ -2,6 +2,7 @@
 # command line and the Python bindings so that both run one implementation.
 add_library(sphdrp_api
   analysis.cpp
+  converge.cpp
   design.cpp
   duct.cpp
   output.cpp
