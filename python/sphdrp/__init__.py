@@ -42,7 +42,7 @@ except ImportError:
     _build_info = None
 
 __all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "stability", "plan", "paper", "duct", "design",
-           "Kernel", "have_core", "cli_path", "__version__"]
+           "converge", "Kernel", "have_core", "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
 
@@ -206,6 +206,19 @@ duct = _define(
     "p_predicted, u, v per probe), ``dispersion`` (dispersion_measured.csv's columns, or None), "
     "``run_toml`` (run.toml's text: every option as resolved; with ``out`` it is written there first, "
     "and ``sphdrp duct --config out/run.toml`` runs the same duct).", _duct,
+    python_defaults={"quiet": True})
+converge = _define(
+    "converge", "converge",
+    "``sphdrp converge``: the duct of ``sphdrp.duct`` at successive dx at fixed q and CFL number "
+    "C = c0 dt / dx, each run in memory: the measured error (the duct's rel_l2_error at probe 0) beside "
+    "the dispersion analysis's predicted error, the observed order between successive dx and, with two "
+    "or more q, the dx where the ordering of their errors reverses (``crossings``). Ctrl-C stops the "
+    "run going on and raises KeyboardInterrupt; its ``partial`` attribute holds the document of the "
+    "runs finished before (``complete``: False, ``interrupted``: True; table under ``levels``).",
+    "dict\n    The table ``levels`` as NumPy columns (q, dx, dt, particles, steps, measured_error, "
+    "predicted_error, error_ratio, observed_order, predicted_order, prediction_rel_diff, cfl_limit, "
+    "wall_s), the fields (kernel, integrator, cfl, probe, complete, interrupted, runs_completed, ...), "
+    "``crossings`` (two or more q) and ``metadata`` (with the units).", _document,
     python_defaults={"quiet": True})
 
 

@@ -21,6 +21,7 @@
 #include "modules.hpp"
 #include "sphdrp/acoustics/duct_config.hpp"
 #include "sphdrp/api/analysis.hpp"
+#include "sphdrp/api/converge.hpp"
 #include "sphdrp/api/design.hpp"
 #include "sphdrp/api/duct.hpp"
 #include "sphdrp/api/output.hpp"
@@ -159,9 +160,14 @@ class PendingSignal {
     };
   }
 
-  /// With the GIL: raises the kept exception, if any.
-  void raise_if_any() {
+  /// With the GIL: raises the kept exception, if any; with `partial`, set as its attribute
+  /// `partial` (sphdrp.converge: the rows of the runs finished before Ctrl-C).
+  void raise_if_any(const py::object& partial = py::object()) {
     if (type_ == nullptr) return;
+    if (partial) {
+      PyErr_NormalizeException(&type_, &value_, &traceback_);
+      if (value_ != nullptr && PyObject_SetAttrString(value_, "partial", partial.ptr()) != 0) PyErr_Clear();
+    }
     PyErr_Restore(type_, value_, traceback_);
     type_ = value_ = traceback_ = nullptr;
     throw py::error_already_set();
@@ -241,6 +247,23 @@ const std::map<std::string, Command>& commands() {
                         d["evaluations"] = res->evaluations;
                         return d;
                       }});
+    m.emplace("converge", Command{api::converge_fields().infos(), [](const Given& given) -> py::object {
+                                    api::ConvergeRequest req;
+                                    api::converge_fields().apply(req, given);
+                                    if (!req.quiet) req.progress = stderr_lines();
+                                    PendingSignal pending;
+                                    req.stop = pending.predicate();
+                                    api::Document doc;
+                                    {
+                                      py::gil_scoped_release release;
+                                      doc = api::converge(req, python_call("converge", given));
+                                    }
+                                    warn(doc.warnings);
+                                    py::object result = to_python(doc);
+                                    // Ctrl-C: KeyboardInterrupt, the rows so far as its `partial`.
+                                    pending.raise_if_any(result);
+                                    return result;
+                                  }});
     m.emplace("duct", Command{acoustics::duct_fields().infos(), [](const Given& given) -> py::object {
                                 acoustics::DuctConfig c = acoustics::resolve_config(given);
                                 // Files only with `out` (streamed into it as the run goes) or `resume`
