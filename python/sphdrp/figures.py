@@ -27,7 +27,8 @@ import numpy as np
 from . import io, plotting, style
 
 __all__ = ["Skip", "make_fig2", "make_fig3", "make_fig4", "make_fig6", "make_fig_stencils",
-           "make_fig_polar", "make_fig_design", "make_fig_duct_dispersion", "find_duct_runs"]
+           "make_fig_polar", "make_fig_design", "make_fig_duct_dispersion", "find_duct_runs",
+           "make_fig_convergence"]
 
 
 class Skip(Exception):
@@ -421,4 +422,20 @@ def make_fig_design(kernel_dir: Path, out: Path, *, n: int = 600,
                          "curve": sp.curve(kernel=name, q=q, lattice=lat, n=n),
                          "kstar": sp.kstar(kernel=name, q=q, lattice=lat)["kstar_dx"]}] + groups[lat]
     fig = plotting.fig_design(ordered)
+    return style.save(fig, out)
+
+
+def make_fig_convergence(files: Sequence[Path], out: Path) -> list[Path]:
+    """Error against dx (``sphdrp converge --format json`` files, one or more): measured and
+    predicted per q, the floor and the dx where the ordering of two q reverses."""
+    studies = []
+    for f in files:
+        studies.append(io.read_json(_require(Path(f), "written by `sphdrp converge --format json --out FILE`")))
+    if not any(s.get("levels") for s in studies):
+        raise Skip("no rows in " + ", ".join(str(f) for f in files))
+    s0 = studies[0]
+    integrator = s0.get("integrator", "leapfrog")
+    title = (f"duct (Table 1), {s0.get('kernel', 'cubic')} kernel, {integrator}, fixed "
+             f"$C = c_0 \\Delta t/\\Delta x$ = {float(s0.get('cfl', 0.0)):.4g}: error against $\\Delta x$")
+    fig = plotting.fig_convergence(studies, title=title)
     return style.save(fig, out)

@@ -468,3 +468,56 @@ def fig_duct_dispersion(measured: Any, *, title: str = "", min_weight: float = 1
             lambda x: np.interp(x, f[keep], kd[keep]), lambda y: np.interp(y, kd[keep], f[keep])))
         sec.set_xlabel(KDX_LABEL + " (theory)")
     return fig
+
+
+def fig_convergence(studies: Sequence[Mapping[str, Any]], *, title: str = ""):
+    """Error against dx of the duct (``sphdrp converge``), measured (solid, markers) and
+    predicted by the dispersion analysis (dashed), one colour per q; a dotted line at the finest
+    error of each q whose error stops falling (last observed order below 0.3: a floor), and the
+    dx where the ordering of two q reverses (``crossings``) marked.
+
+    ``studies`` items: {"levels": list of row dicts (q, dx, measured_error, predicted_error,
+    observed_order), "crossings": list or None}.
+    """
+    fig, axs = style.new_figure(1, 1, figsize=(6.6, 4.6))
+    ax = axs[0, 0]
+    rows = [r for s in studies for r in s.get("levels", [])]
+    qs = sorted({float(r["q"]) for r in rows})
+    ticks: set[float] = set()
+    for k, q in enumerate(qs):
+        mine = sorted((r for r in rows if float(r["q"]) == q), key=lambda r: -float(r["dx"]))
+        dx = np.array([float(r["dx"]) for r in mine]) * 1e3
+        meas = np.array([np.nan if r["measured_error"] is None else float(r["measured_error"]) for r in mine])
+        pred = np.array([np.nan if r["predicted_error"] is None else float(r["predicted_error"]) for r in mine])
+        c = style.color(k)
+        ax.loglog(dx, meas, "o-", color=c, ms=7, label=f"$h = {q:g}\\,\\Delta x$: measured (SPH duct)")
+        ax.loglog(dx, pred, "x--", color="black", ms=6, lw=0.9, zorder=3,
+                  label="predicted (dispersion analysis)" if k == 0 else None)
+        ticks.update(dx.tolist())
+        last = mine[-1].get("observed_order") if mine else None
+        if last is not None and abs(float(last)) < 0.3 and len(mine) > 1:
+            ax.axhline(meas[-1], color=c, lw=0.8, ls=":")
+            ax.annotate(f"floor of $h = {q:g}\\,\\Delta x$: {meas[-1]:.3g}", (dx[-1], meas[-1]),
+                        textcoords="offset points", xytext=(4, 5), fontsize=8, color=c)
+    for s in studies:
+        for cr in s.get("crossings") or []:
+            m = cr.get("measured")
+            if m:
+                x = float(m["dx"]) * 1e3
+                ax.axvline(x, color=style.REFERENCE_COLOR, lw=0.9, ls="-.")
+                ax.annotate(f"ordering of $h = {cr['q_a']:g}$ and ${cr['q_b']:g}\\,\\Delta x$\n"
+                            f"reverses at $\\Delta x \\approx$ {x:.3g} mm",
+                            (x, ax.get_ylim()[0]), textcoords="offset points", xytext=(4, 8), fontsize=8,
+                            color=style.REFERENCE_COLOR)
+    ax.set_xlabel(r"particle spacing $\Delta x$ (mm), refined to the right")
+    ax.set_ylabel(r"relative $L_2$ error at the centre probe")
+    ax.set_xticks(sorted(ticks), [f"{t:.3g}" for t in sorted(ticks)], minor=False)
+    ax.minorticks_off()
+    lo, hi = ax.get_ylim()
+    yt = [m * 10.0 ** e for e in range(-6, 2) for m in (1, 2, 5) if lo <= m * 10.0 ** e <= hi]
+    ax.set_yticks(yt, [f"{t:g}" for t in yt])
+    ax.set_ylim(lo, hi)
+    ax.invert_xaxis()  # refinement to the right
+    ax.legend(loc="best", fontsize=7.5)
+    ax.set_title(title or "duct error against dx at fixed q and CFL number", fontsize=10)
+    return fig
