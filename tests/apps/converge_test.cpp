@@ -42,7 +42,7 @@ using sphdrp::test::Contains;
 using sphdrp::test::StartsWith;
 
 /// A tiny duct: 0.6 m x 0.06 m (the centre probe at 0.3 m).
-api::ConvergeRequest tiny_study(std::vector<double> q, std::vector<double> dx) {
+api::ConvergeRequest converge_tiny_study(std::vector<double> q, std::vector<double> dx) {
   api::ConvergeRequest req;
   api::converge_fields().apply(req, Given{{"q", std::move(q)},
                                           {"dx", std::move(dx)},
@@ -54,7 +54,7 @@ api::ConvergeRequest tiny_study(std::vector<double> q, std::vector<double> dx) {
   return req;
 }
 
-double cell(const api::Document& doc, std::size_t row, const std::string& column) {
+double converge_cell(const api::Document& doc, std::size_t row, const std::string& column) {
   const auto& cols = doc.table.columns;
   const auto at = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), column) - cols.begin());
   EXPECT_LT(at, cols.size()) << column;
@@ -63,7 +63,7 @@ double cell(const api::Document& doc, std::size_t row, const std::string& column
 }
 
 TEST(ConvergeApi, RowsInOrderWithTheDuctsOwnErrors) {
-  const api::ConvergeRequest req = tiny_study({1.02, 2.02}, {0.03, 0.02, 0.015});
+  const api::ConvergeRequest req = converge_tiny_study({1.02, 2.02}, {0.03, 0.02, 0.015});
   const api::Document doc = api::converge(req, "test");
   ASSERT_EQ(doc.table.rows.size(), 6u);
   EXPECT_TRUE(doc.fields["complete"].get<bool>());
@@ -71,16 +71,16 @@ TEST(ConvergeApi, RowsInOrderWithTheDuctsOwnErrors) {
   EXPECT_EQ(doc.fields["runs_completed"].get<long long>(), 6);
   const double dxs[] = {0.03, 0.02, 0.015};
   for (std::size_t i = 0; i < 6; ++i) {
-    EXPECT_EQ(cell(doc, i, "q"), i < 3 ? 1.02 : 2.02) << i;
-    EXPECT_EQ(cell(doc, i, "dx"), dxs[i % 3]) << i;
+    EXPECT_EQ(converge_cell(doc, i, "q"), i < 3 ? 1.02 : 2.02) << i;
+    EXPECT_EQ(converge_cell(doc, i, "dx"), dxs[i % 3]) << i;
     // Fixed C: dt = C dx / c0.
-    EXPECT_DOUBLE_EQ(cell(doc, i, "dt"), api::table1_cfl * dxs[i % 3] / 340.0) << i;
+    EXPECT_DOUBLE_EQ(converge_cell(doc, i, "dt"), api::table1_cfl * dxs[i % 3] / 340.0) << i;
   }
   // Each row is the duct's own run: the same configuration through run_duct gives its numbers.
   for (std::size_t i : {0u, 4u}) {
-    const ac::DuctConfig c = ac::resolve_config(Given{{"q", cell(doc, i, "q")},
-                                                      {"dx", cell(doc, i, "dx")},
-                                                      {"dt", cell(doc, i, "dt")},
+    const ac::DuctConfig c = ac::resolve_config(Given{{"q", converge_cell(doc, i, "q")},
+                                                      {"dx", converge_cell(doc, i, "dx")},
+                                                      {"dt", converge_cell(doc, i, "dt")},
                                                       {"length", 0.6},
                                                       {"height", 0.06},
 
@@ -88,28 +88,28 @@ TEST(ConvergeApi, RowsInOrderWithTheDuctsOwnErrors) {
                                                       {"quiet", true}});
     const api::DuctRun r = api::run_duct(c, {}, api::DuctFiles::memory);
     const auto s = nlohmann::json::parse(r.summary_json);
-    EXPECT_EQ(cell(doc, i, "measured_error"), s["probes"][0]["rel_l2_error"].get<double>()) << i;
-    EXPECT_EQ(cell(doc, i, "predicted_error"), s["probes"][0]["predicted_rel_l2_error"].get<double>()) << i;
-    EXPECT_EQ(cell(doc, i, "prediction_rel_diff"), s["probes"][0]["prediction_rel_diff"].get<double>()) << i;
-    EXPECT_EQ(cell(doc, i, "particles"), s["particles"].get<double>()) << i;
-    EXPECT_EQ(cell(doc, i, "steps"), s["steps"].get<double>()) << i;
-    EXPECT_EQ(cell(doc, i, "cfl_limit"), s["cfl_limit"].get<double>()) << i;
+    EXPECT_EQ(converge_cell(doc, i, "measured_error"), s["probes"][0]["rel_l2_error"].get<double>()) << i;
+    EXPECT_EQ(converge_cell(doc, i, "predicted_error"), s["probes"][0]["predicted_rel_l2_error"].get<double>()) << i;
+    EXPECT_EQ(converge_cell(doc, i, "prediction_rel_diff"), s["probes"][0]["prediction_rel_diff"].get<double>()) << i;
+    EXPECT_EQ(converge_cell(doc, i, "particles"), s["particles"].get<double>()) << i;
+    EXPECT_EQ(converge_cell(doc, i, "steps"), s["steps"].get<double>()) << i;
+    EXPECT_EQ(converge_cell(doc, i, "cfl_limit"), s["cfl_limit"].get<double>()) << i;
   }
   for (std::size_t i = 0; i < 6; ++i) {
-    const double m = cell(doc, i, "measured_error"), p = cell(doc, i, "predicted_error");
+    const double m = converge_cell(doc, i, "measured_error"), p = converge_cell(doc, i, "predicted_error");
     ASSERT_TRUE(m > 0.0 && p > 0.0) << i;
-    EXPECT_DOUBLE_EQ(cell(doc, i, "error_ratio"), m / p) << i;
+    EXPECT_DOUBLE_EQ(converge_cell(doc, i, "error_ratio"), m / p) << i;
     if (i % 3 == 0) {  // the first dx of each q has no order
-      EXPECT_TRUE(std::isnan(cell(doc, i, "observed_order"))) << i;
-      EXPECT_TRUE(std::isnan(cell(doc, i, "predicted_order"))) << i;
+      EXPECT_TRUE(std::isnan(converge_cell(doc, i, "observed_order"))) << i;
+      EXPECT_TRUE(std::isnan(converge_cell(doc, i, "predicted_order"))) << i;
       continue;
     }
-    const double dx_ratio = cell(doc, i - 1, "dx") / cell(doc, i, "dx");
-    EXPECT_DOUBLE_EQ(cell(doc, i, "observed_order"),
-                     std::log(cell(doc, i - 1, "measured_error") / m) / std::log(dx_ratio))
+    const double dx_ratio = converge_cell(doc, i - 1, "dx") / converge_cell(doc, i, "dx");
+    EXPECT_DOUBLE_EQ(converge_cell(doc, i, "observed_order"),
+                     std::log(converge_cell(doc, i - 1, "measured_error") / m) / std::log(dx_ratio))
         << i;
-    EXPECT_DOUBLE_EQ(cell(doc, i, "predicted_order"),
-                     std::log(cell(doc, i - 1, "predicted_error") / p) / std::log(dx_ratio))
+    EXPECT_DOUBLE_EQ(converge_cell(doc, i, "predicted_order"),
+                     std::log(converge_cell(doc, i - 1, "predicted_error") / p) / std::log(dx_ratio))
         << i;
   }
   // The crossing, when there is one, lies between the two levels where the ordering reverses.
@@ -119,15 +119,15 @@ TEST(ConvergeApi, RowsInOrderWithTheDuctsOwnErrors) {
   EXPECT_EQ(cr["q_b"].get<double>(), 2.02);
   bool reverses = false;
   for (std::size_t i = 1; i < 3; ++i) {
-    const bool before = cell(doc, i - 1, "measured_error") > cell(doc, i + 2, "measured_error");
-    const bool after = cell(doc, i, "measured_error") > cell(doc, i + 3, "measured_error");
+    const bool before = converge_cell(doc, i - 1, "measured_error") > converge_cell(doc, i + 2, "measured_error");
+    const bool after = converge_cell(doc, i, "measured_error") > converge_cell(doc, i + 3, "measured_error");
     if (before != after && !reverses) {
       reverses = true;
       ASSERT_TRUE(cr["measured"].is_object());
       const double x = cr["measured"]["dx"].get<double>();
-      EXPECT_LE(x, cell(doc, i - 1, "dx"));
-      EXPECT_GE(x, cell(doc, i, "dx"));
-      EXPECT_EQ(cr["measured"]["between"][0].get<double>(), cell(doc, i - 1, "dx"));
+      EXPECT_LE(x, converge_cell(doc, i - 1, "dx"));
+      EXPECT_GE(x, converge_cell(doc, i, "dx"));
+      EXPECT_EQ(cr["measured"]["between"][0].get<double>(), converge_cell(doc, i - 1, "dx"));
     }
   }
   if (!reverses) {
@@ -150,7 +150,7 @@ TEST(ConvergeApi, LevelsFromDxMaxAndRatio) {
 }
 
 /// The option an invalid_input of converge(given) names, "" when it runs.
-std::string refused_option(const Given& given) {
+std::string converge_refused(const Given& given) {
   api::ConvergeRequest req;
   try {
     api::converge_fields().apply(req, given);
@@ -164,30 +164,30 @@ std::string refused_option(const Given& given) {
 
 TEST(ConvergeApi, HostileInputsRefusedBeforeAnyRun) {
   const double nan = std::nan("");
-  EXPECT_EQ(refused_option({{"dx", std::vector<double>{}}}), "dx");
-  EXPECT_EQ(refused_option({{"dx", std::vector<double>{0.03, 0.03}}}), "dx");
-  EXPECT_EQ(refused_option({{"dx", std::vector<double>{0.015, 0.03}}}), "dx");
-  EXPECT_EQ(refused_option({{"dx", std::vector<double>{0.03, nan}}}), "dx");
-  EXPECT_EQ(refused_option({{"dx", std::vector<double>{nan}}}), "dx");
-  EXPECT_EQ(refused_option({{"dx", std::vector<double>{-0.03}}}), "dx");
-  EXPECT_EQ(refused_option({{"dx", std::vector<double>(13, 0.01)}}), "dx");
-  EXPECT_EQ(refused_option({{"levels", 13LL}}), "levels");
-  EXPECT_EQ(refused_option({{"levels", 0LL}}), "levels");
-  EXPECT_EQ(refused_option({{"ratio", 1.0}}), "ratio");
-  EXPECT_EQ(refused_option({{"ratio", nan}}), "ratio");
-  EXPECT_EQ(refused_option({{"dx_max", nan}}), "dx_max");
-  EXPECT_EQ(refused_option({{"q", std::vector<double>{1.02, 1.02}}}), "q");
-  EXPECT_EQ(refused_option({{"q", std::vector<double>{nan}}}), "q");
-  EXPECT_EQ(refused_option({{"cfl", nan}}), "cfl");
-  EXPECT_EQ(refused_option({{"c0", 0.0}}), "c0");    // not the dt = C dx / c0 it makes
-  EXPECT_EQ(refused_option({{"cfl", 5.0}}), "cfl");  // above the stability limit 1.916
+  EXPECT_EQ(converge_refused({{"dx", std::vector<double>{}}}), "dx");
+  EXPECT_EQ(converge_refused({{"dx", std::vector<double>{0.03, 0.03}}}), "dx");
+  EXPECT_EQ(converge_refused({{"dx", std::vector<double>{0.015, 0.03}}}), "dx");
+  EXPECT_EQ(converge_refused({{"dx", std::vector<double>{0.03, nan}}}), "dx");
+  EXPECT_EQ(converge_refused({{"dx", std::vector<double>{nan}}}), "dx");
+  EXPECT_EQ(converge_refused({{"dx", std::vector<double>{-0.03}}}), "dx");
+  EXPECT_EQ(converge_refused({{"dx", std::vector<double>(13, 0.01)}}), "dx");
+  EXPECT_EQ(converge_refused({{"levels", 13LL}}), "levels");
+  EXPECT_EQ(converge_refused({{"levels", 0LL}}), "levels");
+  EXPECT_EQ(converge_refused({{"ratio", 1.0}}), "ratio");
+  EXPECT_EQ(converge_refused({{"ratio", nan}}), "ratio");
+  EXPECT_EQ(converge_refused({{"dx_max", nan}}), "dx_max");
+  EXPECT_EQ(converge_refused({{"q", std::vector<double>{1.02, 1.02}}}), "q");
+  EXPECT_EQ(converge_refused({{"q", std::vector<double>{nan}}}), "q");
+  EXPECT_EQ(converge_refused({{"cfl", nan}}), "cfl");
+  EXPECT_EQ(converge_refused({{"c0", 0.0}}), "c0");    // not the dt = C dx / c0 it makes
+  EXPECT_EQ(converge_refused({{"cfl", 5.0}}), "cfl");  // above the stability limit 1.916
   // A level that cannot fit in memory (or in the particle limit), named by the option that set it.
-  EXPECT_EQ(refused_option({{"dx", std::vector<double>{0.03, 3e-4}}}), "dx");
-  EXPECT_EQ(refused_option({{"levels", 8LL}}), "levels");  // 0.03 / 2^7 = 2.3e-4 m
-  EXPECT_EQ(refused_option({{"dx_max", 3e-4}, {"levels", 1LL}}), "dx_max");
-  EXPECT_EQ(refused_option({{"dx", std::vector<double>{0.5}}}), "dx");  // above the duct's height
-  EXPECT_EQ(refused_option({{"height", -1.0}}), "height");
-  EXPECT_EQ(refused_option({{"kernel", std::string("no_such_kernel")}}), "kernel");
+  EXPECT_EQ(converge_refused({{"dx", std::vector<double>{0.03, 3e-4}}}), "dx");
+  EXPECT_EQ(converge_refused({{"levels", 8LL}}), "levels");  // 0.03 / 2^7 = 2.3e-4 m
+  EXPECT_EQ(converge_refused({{"dx_max", 3e-4}, {"levels", 1LL}}), "dx_max");
+  EXPECT_EQ(converge_refused({{"dx", std::vector<double>{0.5}}}), "dx");  // above the duct's height
+  EXPECT_EQ(converge_refused({{"height", -1.0}}), "height");
+  EXPECT_EQ(converge_refused({{"kernel", std::string("no_such_kernel")}}), "kernel");
   // Exclusions name both options (FieldTable::apply).
   EXPECT_TRUE(Contains(sphdrp::test::cli_message([] {
                          api::ConvergeRequest r;
