@@ -32,6 +32,7 @@ void register_design(CLI::App& app);
 void register_stability(CLI::App& app);
 void register_plan(CLI::App& app);
 void register_resolve(CLI::App& app);
+void register_converge(CLI::App& app);
 
 namespace {
 
@@ -89,6 +90,7 @@ int main(int argc, char** argv) {
   register_stability(app);
   register_plan(app);
   register_resolve(app);
+  register_converge(app);
 
   sphdrp::cli::set_command_line(argc, argv);
   const std::string where = subcommand_path(app, argc, argv);

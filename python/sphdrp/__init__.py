@@ -24,7 +24,7 @@ from ._result import Result  # noqa: E402
 Result.__module__ = "sphdrp"  # shown as sphdrp.Result (help, signatures)
 
 __all__ = ["kernels", "kernels_eval", "kernels_conventions", "kernels_convert", "kernels_export", "curve", "kstar", "sweep", "stability", "plan", "resolve", "paper", "duct",
-           "design", "Kernel", "Result", "have_core", "cli_path", "__version__"]
+           "design", "converge", "Kernel", "Result", "have_core", "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
 
@@ -297,6 +297,21 @@ duct = _define(
     ">>> r['summary']['complete'], r['probes'][0].units['p'], r['probes'][0].units['t']\n(True, 'Pa', 's')",
     python_defaults={"quiet": True}, keys=())
 
+converge = _define(
+    "converge", "converge",
+    "``sphdrp converge``: the duct of ``sphdrp.duct`` at successive dx at fixed q and CFL number "
+    "C = c0 dt / dx, each run in memory: the measured error (the duct's rel_l2_error at probe 0) beside "
+    "the dispersion analysis's predicted error, the observed order between successive dx and, with two "
+    "or more q, the dx where the ordering of their errors reverses (``crossings``). Ctrl-C stops the "
+    "run going on and raises KeyboardInterrupt; its ``partial`` attribute holds the document of the "
+    "runs finished before (``complete``: False, ``interrupted``: True; table under ``levels``).",
+    "The table ``levels`` as NumPy columns (q, dx, dt, particles, steps, measured_error, "
+    "predicted_error, error_ratio, observed_order, predicted_order, prediction_rel_diff, cfl_limit, "
+    "wall_s), the fields (kernel, integrator, cfl, probe, complete, interrupted, runs_completed, ...), "
+    "``crossings`` (two or more q) and ``metadata`` (with the units).", _document,
+    ">>> import sphdrp\n>>> c = sphdrp.converge(q=[1.02], dx=[0.06, 0.03], length=1.2, height=0.18)\n"
+    ">>> c['levels']['dx'].tolist(), c.units['measured_error']\n([0.06, 0.03], '1')",
+    python_defaults={"quiet": True})
 
 kernels.summary = "``sphdrp kernels list``: the built-in kernels (support factor, normalisation, source)."
 

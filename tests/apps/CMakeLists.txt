@@ -19,5 +19,6 @@ if(TARGET sphdrp_cli_tests)
     hostile_test.cpp
     units_test.cpp
     kernel_export_test.cpp
+    converge_test.cpp
   )
 endif()
