@@ -5,6 +5,7 @@ sphdrp_test_sources(core
   gradient_operator_test.cpp
   modified_wavenumber_test.cpp
   deviating_point_test.cpp
+  direction_search_test.cpp
   sweep_test.cpp
   spectral_radius_test.cpp
   time_integrator_test.cpp

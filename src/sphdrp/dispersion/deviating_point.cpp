@@ -33,11 +33,10 @@ ScanPoint evaluate(const ModifiedWavenumber& mw, Criterion c, double x) {
     case Criterion::phase:
       return {mw.phase_ratio(x) - 1.0, mw.phase_ratio_derivative(x)};
     case Criterion::group: {
-      // c = kbar', c' = kbar'' by a central difference of the analytic first derivative.
-      const double h = 1e-5;
-      const double d = mw.at(x).dkbar;
-      const double dp = mw.at(x + h).dkbar, dm = mw.at(std::max(0.0, x - h)).dkbar;
-      return {d - 1.0, (dp - dm) / (x + h - std::max(0.0, x - h))};
+      // c = kbar' - 1, c' = kbar'' from the symbol's jet (one evaluation, where a central
+      // difference of kbar' took three).
+      const std::array<double, 3> j = mw.jet(x);
+      return {j[1] - 1.0, j[2]};
     }
   }
   return {0.0, 0.0};
@@ -68,14 +67,29 @@ double safe_step(const ModifiedWavenumber& mw, Criterion c, const ScanPoint& p, 
     if (l2 <= 0.0) return a > 0.0 ? margin / a : std::numeric_limits<double>::infinity();
     return 2.0 * margin / (a + std::sqrt(a * a + 2.0 * l2 * margin));
   }
+  // abs and phase: the larger of the first-order step and a second-order one. With
+  // F = Ghat (abs) or F = Ghat / x (phase), |F|'' = (|F'|^2 - (F^.F')^2) / |F| + F^.F'', so
+  // ||F|''| <= |F''| + |F'|^2 / |F|; on a step t <= |F(x)| / (2 B1), where B1 bounds |F'|,
+  // |F| >= |F(x)| / 2, so ||F|''| <= B2 + 2 B1^2 / |F(x)| = L2 (B2 bounds |F''|: for Ghat
+  // from derivative_bound(1), (2); for Ghat / x from |sinc'| <= 1/2, |sinc''| <= 1/3), and
+  // |c(x + t)| <= |c| + |c'| t + L2 t^2 / 2 as in the directional form. Rigorous, and near a
+  // crossing it converges quadratically where the first-order step only does geometrically.
+  auto second_order = [&](double f, double b1, double b2) {
+    if (!(f > 0.0) || !(b1 > 0.0)) return 0.0;
+    const double l2 = b2 + 2.0 * b1 * b1 / f, a = std::abs(p.slope);
+    const double d = 2.0 * margin / (a + std::sqrt(a * a + 2.0 * l2 * margin));
+    return std::min(d, f / (2.0 * b1));
+  };
   double l1 = 0.0;
   switch (c) {
     case Criterion::abs:
       l1 = mw.derivative_bound(1) + 1.0;
-      break;
+      return std::max(margin / l1, second_order(p.value + x, mw.derivative_bound(1), mw.derivative_bound(2)));
     case Criterion::phase:
       l1 = mw.derivative_bound(2) / 2.0;
-      break;  // |sinc'| <= 1/2
+      return std::max(margin / l1,
+                      second_order(p.value + 1.0, mw.derivative_bound(2) / 2.0, mw.derivative_bound(3) / 3.0));
+      // |sinc'| <= 1/2
     case Criterion::group: {
       // |d^2|G|/dx^2| <= 2 |G'|^2 / |G| + |G''|, evaluated with the global bounds on G', G''
       // and the local |G| (held to at least half its value over the step): local, not global.
@@ -348,49 +362,59 @@ DeviatingPoint deviating_point(const GradientOperator& op, const Vec3& direction
   return deviating_point(ModifiedWavenumber(op, direction, form), s);
 }
 
+std::vector<std::array<double, 2>> cubic_direction_grid() {
+  // Fundamental domain x >= y >= z >= 0: azimuth in [0, 45], elevation in
+  // [0, atan(sin(azimuth))], 1-degree grid, plus the domain's edge y = z at each azimuth.
+  std::vector<std::array<double, 2>> out;
+  for (int i = 0; i <= 45; ++i) {
+    const double elmax = std::atan(std::sin(i * pi / 180.0)) * 180.0 / pi;
+    const int ne = std::max(0, static_cast<int>(std::floor(elmax)));
+    for (int j = 0; j <= ne; ++j) out.push_back({static_cast<double>(i), static_cast<double>(j)});
+    if (elmax > ne) out.push_back({static_cast<double>(i), elmax});
+  }
+  return out;
+}
+
 DirectionalMinimum deviating_point_all_directions(const GradientOperator& op, const Lattice& lattice, SymbolForm form,
                                                   const DeviationSettings& s, const ProgressCallback& progress) {
   validate(s);
+  // A direction's scan may stop at `cap`, the smallest k*dx so far (direction_search.hpp):
+  // one that cannot beat it need not find its own crossing. The minimum is unchanged.
+  auto measure = [&](const Vec3& e, double cap) {
+    DeviationSettings sc = s;
+    sc.kdx_max = std::min(s.kdx_max, cap);
+    return deviating_point(ModifiedWavenumber(op, e, form), sc);
+  };
   DirectionalMinimum best;
   best.point.kstar_dx = std::numeric_limits<double>::infinity();
-  auto consider = [&](double th, double el) {
-    const DeviatingPoint p = deviating_point(op, direction_vector(th, el), form, s);
-    if (p.kstar_dx < best.point.kstar_dx) best = {p, th, el};
-    return p.kstar_dx;
-  };
   if (lattice.dim() == 1) {
-    consider(0.0, 0.0);
+    best = {deviating_point(op, direction_vector(0.0), form, s), 0.0, 0.0};
     return best;
   }
   if (lattice.dim() == 2)
-    return detail::minimum_over_sector(lattice.symmetry_sector_deg(),
-                                       [&](double th) { return deviating_point(op, direction_vector(th), form, s); });
-  // 3D cubic: fundamental domain x >= y >= z >= 0: azimuth in [0, 45], elevation in
-  // [0, atan(sin(azimuth))], 1-degree grid.
-  auto elevations = [](int i, double& elmax) {
-    elmax = std::atan(std::sin(i * pi / 180.0)) * 180.0 / pi;
-    const int ne = std::max(0, static_cast<int>(std::floor(elmax)));
-    return ne;
-  };
-  long long directions = 0;
-  for (int i = 0; i <= 45; ++i) {
-    double elmax = 0.0;
-    const int ne = elevations(i, elmax);
-    directions += ne + 1 + (elmax > ne ? 1 : 0);
-  }
-  ProgressMeter meter(progress, "kstar", "directions", directions);
-  for (int i = 0; i <= 45; ++i) {
-    const double th = i;
-    double elmax = 0.0;
-    const int ne = elevations(i, elmax);
-    for (int j = 0; j <= ne; ++j) {
-      consider(th, j);
-      meter.advance();
+    return detail::minimum_over_sector_pruned(
+        lattice.symmetry_sector_deg(), [&](double th, double cap) { return measure(direction_vector(th), cap); });
+  // 3D cubic: the grid of cubic_direction_grid(), its three corners first (the axis, the face
+  // diagonal, the body diagonal: where the extremes usually are, so that the cap is low early),
+  // then the rest in grid order.
+  const std::vector<std::array<double, 2>> grid = cubic_direction_grid();
+  std::vector<std::size_t> order;
+  order.reserve(grid.size());
+  const std::size_t axis = 0, body = grid.size() - 1;
+  std::size_t face = 0;
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    if (grid[i][0] == 45.0 && grid[i][1] == 0.0) face = i;
+  order = {axis, face, body};
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    if (i != axis && i != face && i != body) order.push_back(i);
+  ProgressMeter meter(progress, "kstar", "directions", static_cast<long long>(grid.size()));
+  for (const std::size_t i : order) {
+    if (best.point.kstar_dx > 0.0) {  // 0 (fails at the origin) cannot be beaten
+      const double th = grid[i][0], el = grid[i][1];
+      const DeviatingPoint p = measure(direction_vector(th, el), best.point.kstar_dx);
+      if (p.kstar_dx < best.point.kstar_dx) best = {p, th, el};
     }
-    if (elmax > ne) {
-      consider(th, elmax);
-      meter.advance();
-    }
+    meter.advance();
   }
   meter.finish();
   return best;

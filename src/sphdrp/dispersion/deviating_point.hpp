@@ -10,6 +10,7 @@
 // its sign, and refines such a bracket by safeguarded Newton: same k*dx, fewer evaluations.)
 // (For the acoustic form's group criterion the step bound is local, not global: see the .cpp.)
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,9 +64,16 @@ struct DirectionalMinimum {
   double elevation_deg = 0.0;
 };
 
+/// The directions sampled in 3D: (azimuth, elevation) in degrees, the 1-degree grid of the
+/// cubic lattice's fundamental domain x >= y >= z >= 0 (1/48 of the sphere; 972 directions).
+[[nodiscard]] std::vector<std::array<double, 2>> cubic_direction_grid();
+
 /// Minimum of k*dx over all directions: sampled over the lattice's symmetry sector
-/// (every 0.5 degrees in 2D, a 1-degree triangle grid of the cubic fundamental domain in 3D),
-/// then refined by golden-section search around the smallest sample. `progress` (may be
+/// (every 0.5 degrees in 2D, then refined by golden-section search around the smallest
+/// sample; in 3D the grid of cubic_direction_grid()). Each sample's scan stops at the smallest
+/// k*dx found so far (a direction that cannot beat it need not find its own crossing), which
+/// leaves the minimum unchanged; among directions whose k*dx agree to the scan's 1e-10 the
+/// reported one may be any. `progress` (may be
 /// empty) counts the directions of the 3D grid ("kstar", progress.hpp); 1D and 2D take
 /// milliseconds and report nothing.
 [[nodiscard]] DirectionalMinimum deviating_point_all_directions(const GradientOperator& op, const Lattice& lattice,

@@ -29,6 +29,8 @@ double sinc_derivative(double u) {
   return (u * std::cos(u) - std::sin(u)) / (u * u);
 }
 
+bool near_integer(double v) { return std::abs(v - std::round(v)) <= 1e-9; }
+
 }  // namespace
 
 SymbolForm parse_form(const std::string& name) {
@@ -52,7 +54,8 @@ Vec3 direction_vector(double theta_deg, double elevation_deg) {
   return v;
 }
 
-ModifiedWavenumber::ModifiedWavenumber(const GradientOperator& op, const Vec3& e, SymbolForm form)
+ModifiedWavenumber::ModifiedWavenumber(const GradientOperator& op, const Vec3& e, SymbolForm form,
+                                       PhaseEvaluation evaluation)
     : form_(form), dim_(op.dim) {
   const double en = norm(e);
   if (!(en > 0.0)) throw invalid_input("", "direction: zero vector");
@@ -61,6 +64,7 @@ ModifiedWavenumber::ModifiedWavenumber(const GradientOperator& op, const Vec3& e
   struct Term {
     double s;
     Vec3 c;
+    Vec3 o;  ///< the offset (the first one of a merged term: all share s)
   };
   std::vector<Term> raw;
   raw.reserve(op.offsets.size());
@@ -68,7 +72,7 @@ ModifiedWavenumber::ModifiedWavenumber(const GradientOperator& op, const Vec3& e
   for (std::size_t j = 0; j < op.offsets.size(); ++j) {
     const double s = dot(u, op.offsets[j]);
     if (s <= 1e-12) continue;  // s < 0 is the mirrored partner; s = 0 contributes sin(0) = 0
-    raw.push_back({s, op.weights[j]});
+    raw.push_back({s, op.weights[j], op.offsets[j]});
     if (std::abs(s - std::round(s)) > 1e-12) all_integer = false;
   }
   integer_ = all_integer;
@@ -86,14 +90,17 @@ ModifiedWavenumber::ModifiedWavenumber(const GradientOperator& op, const Vec3& e
     }
   } else {
     std::sort(raw.begin(), raw.end(), [](const Term& a, const Term& b) { return a.s < b.s; });
+    std::vector<Vec3> rep;  // an offset of each merged term
     for (const auto& t : raw) {
       if (!s_.empty() && std::abs(t.s - s_.back()) <= 1e-12 * std::max(1.0, t.s)) {
         for (int a = 0; a < 3; ++a) cv_.back()[a] += 2.0 * t.c[a];
       } else {
         s_.push_back(t.s);
         cv_.push_back({2.0 * t.c[0], 2.0 * t.c[1], 2.0 * t.c[2]});
+        rep.push_back(t.o);
       }
     }
+    if (evaluation == PhaseEvaluation::fast) plan_phasors(rep, u);
   }
   c_.resize(s_.size());
   for (std::size_t m = 0; m < s_.size(); ++m) c_[m] = dot(u, cv_[m]);
@@ -127,6 +134,102 @@ ModifiedWavenumber::ModifiedWavenumber(std::vector<double> frequencies, std::vec
   }
 }
 
+void ModifiedWavenumber::plan_phasors(const std::vector<Vec3>& offsets, const Vec3& u) {
+  // The basis whose integer combinations the offsets are: the unit axes, else hex's.
+  const double h = std::sqrt(3.0) / 2.0;
+  const std::array<std::array<Vec3, 3>, 2> bases{
+      {{Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}, {Vec3{1, 0, 0}, Vec3{0.5, h, 0}, Vec3{0, 0, 1}}}};
+  for (std::size_t b = 0; b < bases.size(); ++b) {
+    std::vector<int> n;
+    n.reserve(3 * offsets.size());
+    bool fits = true;
+    for (const Vec3& o : offsets) {
+      // Coordinates in the basis (both bases are upper triangular in (x, y)).
+      const double c1 = b == 0 ? o[1] : o[1] / h;
+      const double c0 = b == 0 ? o[0] : o[0] - 0.5 * c1;
+      const double c2 = o[2];
+      if (!near_integer(c0) || !near_integer(c1) || !near_integer(c2)) {
+        fits = false;
+        break;
+      }
+      for (double c : {c0, c1, c2}) n.push_back(static_cast<int>(std::lround(c)));
+    }
+    if (!fits) continue;
+    phasor_axes_ = 3;
+    for (int a = 0; a < 3; ++a) {
+      phasor_t_[a] = dot(u, bases[b][a]);
+      int r = 0;
+      for (std::size_t m = 0; m < offsets.size(); ++m) r = std::max(r, std::abs(n[3 * m + a]));
+      phasor_r_[a] = r;
+    }
+    for (std::size_t m = 0; m < offsets.size(); ++m)
+      for (int a = 0; a < 3; ++a) n[3 * m + a] += phasor_r_[a];
+    phasor_n_ = std::move(n);
+    return;
+  }
+}
+
+ModifiedWavenumber::Phases ModifiedWavenumber::phases(double x) const {
+  thread_local std::vector<double> sn, cs, tr, ti;
+  const std::size_t m_count = s_.size();
+  if (sn.size() < m_count) {
+    sn.resize(m_count);
+    cs.resize(m_count);
+  }
+  if (phasor_axes_ == 0) {
+    for (std::size_t m = 0; m < m_count; ++m) {
+      sn[m] = std::sin(s_[m] * x);
+      cs[m] = std::cos(s_[m] * x);
+    }
+    return {sn.data(), cs.data()};
+  }
+  // Per axis a table of exp(i n t x), n = -r..r, at offset[a] + n + r.
+  std::array<std::size_t, 3> offset{};
+  std::size_t total = 0;
+  for (int a = 0; a < 3; ++a) {
+    offset[a] = total;
+    total += 2 * static_cast<std::size_t>(phasor_r_[a]) + 1;
+  }
+  if (tr.size() < total) {
+    tr.resize(total);
+    ti.resize(total);
+  }
+  for (int a = 0; a < 3; ++a) {
+    const int r = phasor_r_[a];
+    double* pr = tr.data() + offset[a] + r;
+    double* pi_ = ti.data() + offset[a] + r;
+    const double t = phasor_t_[a] * x;
+    const double c1 = std::cos(t), s1 = std::sin(t);
+    pr[0] = 1.0;
+    pi_[0] = 0.0;
+    for (int n = 1; n <= r; ++n) {
+      if (n % 16 == 0) {
+        pr[n] = std::cos(n * t);
+        pi_[n] = std::sin(n * t);
+      } else {
+        pr[n] = pr[n - 1] * c1 - pi_[n - 1] * s1;
+        pi_[n] = pi_[n - 1] * c1 + pr[n - 1] * s1;
+      }
+      pr[-n] = pr[n];
+      pi_[-n] = -pi_[n];
+    }
+  }
+  const double* r0 = tr.data() + offset[0];
+  const double* i0 = ti.data() + offset[0];
+  const double* r1 = tr.data() + offset[1];
+  const double* i1 = ti.data() + offset[1];
+  const double* r2 = tr.data() + offset[2];
+  const double* i2 = ti.data() + offset[2];
+  const int* n = phasor_n_.data();
+  for (std::size_t m = 0; m < m_count; ++m, n += 3) {
+    const double ar = r0[n[0]], ai = i0[n[0]], br = r1[n[1]], bi = i1[n[1]], cr = r2[n[2]], ci = i2[n[2]];
+    const double pr = ar * br - ai * bi, pi_ = ar * bi + ai * br;
+    cs[m] = pr * cr - pi_ * ci;
+    sn[m] = pr * ci + pi_ * cr;
+  }
+  return {sn.data(), cs.data()};
+}
+
 std::array<double, 3> ModifiedWavenumber::jet(double x) const {
   if (form_ == SymbolForm::directional) {
     // kbar = sum c_m sin(s_m x), kbar' = sum c_m s_m cos(s_m x), kbar'' = -sum c_m s_m^2 sin(s_m x).
@@ -144,8 +247,9 @@ std::array<double, 3> ModifiedWavenumber::jet(double x) const {
         d2k -= cf * f * sm;
       }
     } else {
+      const Phases p = phases(x);
       for (std::size_t m = 0; m < s_.size(); ++m) {
-        const double sn = std::sin(s_[m] * x), cs = std::cos(s_[m] * x), cf = c_[m] * s_[m];
+        const double sn = p.sn[m], cs = p.cs[m], cf = c_[m] * s_[m];
         k += c_[m] * sn;
         dk += cf * cs;
         d2k -= cf * s_[m] * sn;
@@ -155,8 +259,9 @@ std::array<double, 3> ModifiedWavenumber::jet(double x) const {
   }
   // Acoustic: |G|'' = (G.G'' + |G'|^2 - (G.G')^2 / |G|^2) / |G|.
   Vec3 g{}, dg{}, d2g{};
+  const Phases p = phases(x);
   for (std::size_t m = 0; m < s_.size(); ++m) {
-    const double sn = std::sin(s_[m] * x), cs = std::cos(s_[m] * x);
+    const double sn = p.sn[m], cs = p.cs[m];
     for (int a = 0; a < 3; ++a) {
       g[a] += cv_[m][a] * sn;
       dg[a] += cv_[m][a] * s_[m] * cs;
@@ -187,8 +292,9 @@ void ModifiedWavenumber::vector_at(double x, Vec3& g, Vec3& dg) const {
     }
     return;
   }
+  const Phases p = phases(x);
   for (std::size_t m = 0; m < s_.size(); ++m) {
-    const double sn = std::sin(s_[m] * x), cs = std::cos(s_[m] * x);
+    const double sn = p.sn[m], cs = p.cs[m];
     for (int a = 0; a < 3; ++a) {
       g[a] += cv_[m][a] * sn;
       dg[a] += cv_[m][a] * s_[m] * cs;
@@ -221,9 +327,10 @@ SymbolValue ModifiedWavenumber::at(double x) const {
         dk += c_[m] * static_cast<double>(m + 1) * cm;
       }
     } else {
+      const Phases p = phases(x);
       for (std::size_t m = 0; m < s_.size(); ++m) {
-        k += c_[m] * std::sin(s_[m] * x);
-        dk += c_[m] * s_[m] * std::cos(s_[m] * x);
+        k += c_[m] * p.sn[m];
+        dk += c_[m] * s_[m] * p.cs[m];
       }
     }
     return {k, dk};
@@ -249,29 +356,50 @@ double ModifiedWavenumber::small_k_slope() const {
 
 double ModifiedWavenumber::phase_ratio(double x) const {
   if (x == 0.0) return small_k_slope();
+  const Phases p = phases(x);
+  // sinc(u) = sin(u)/u from the term's phase; below |u| = 0.25 (where the phasors' absolute
+  // error would be amplified by 1/u) from its own sin or series.
+  auto sinc_of = [&](std::size_t m) {
+    const double u = s_[m] * x;
+    return std::abs(u) < 0.25 ? sinc(u) : p.sn[m] / u;
+  };
   if (form_ == SymbolForm::directional) {
     double r = 0.0;
-    for (std::size_t m = 0; m < s_.size(); ++m) r += c_[m] * s_[m] * sinc(s_[m] * x);
+    for (std::size_t m = 0; m < s_.size(); ++m) r += c_[m] * s_[m] * sinc_of(m);
     return r;
   }
   Vec3 g{};
-  for (std::size_t m = 0; m < s_.size(); ++m)
-    for (int a = 0; a < 3; ++a) g[a] += cv_[m][a] * s_[m] * sinc(s_[m] * x);
+  for (std::size_t m = 0; m < s_.size(); ++m) {
+    const double f = s_[m] * sinc_of(m);
+    for (int a = 0; a < 3; ++a) g[a] += cv_[m][a] * f;
+  }
   return norm(g);
 }
 
 double ModifiedWavenumber::phase_ratio_derivative(double x) const {
+  const Phases p = phases(x);
+  // As phase_ratio: the phases where |u| >= 0.25, the term's own formula below.
+  auto sinc_of = [&](std::size_t m) {
+    const double u = s_[m] * x;
+    return std::abs(u) < 0.25 ? sinc(u) : p.sn[m] / u;
+  };
+  auto sinc_derivative_of = [&](std::size_t m) {
+    const double u = s_[m] * x;
+    return std::abs(u) < 0.25 ? sinc_derivative(u) : (u * p.cs[m] - p.sn[m]) / (u * u);
+  };
   if (form_ == SymbolForm::directional) {
     double r = 0.0;
-    for (std::size_t m = 0; m < s_.size(); ++m) r += c_[m] * s_[m] * s_[m] * sinc_derivative(s_[m] * x);
+    for (std::size_t m = 0; m < s_.size(); ++m) r += c_[m] * s_[m] * s_[m] * sinc_derivative_of(m);
     return r;
   }
   Vec3 g{}, dg{};
-  for (std::size_t m = 0; m < s_.size(); ++m)
+  for (std::size_t m = 0; m < s_.size(); ++m) {
+    const double f = s_[m] * sinc_of(m), df = s_[m] * s_[m] * sinc_derivative_of(m);
     for (int a = 0; a < 3; ++a) {
-      g[a] += cv_[m][a] * s_[m] * sinc(s_[m] * x);
-      dg[a] += cv_[m][a] * s_[m] * s_[m] * sinc_derivative(s_[m] * x);
+      g[a] += cv_[m][a] * f;
+      dg[a] += cv_[m][a] * df;
     }
+  }
   const double n = norm(g);
   return n == 0.0 ? 0.0 : dot(g, dg) / n;
 }

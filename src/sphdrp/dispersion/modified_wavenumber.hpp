@@ -10,6 +10,12 @@
 // When every s_m is an integer (the line, and the axes of square and cubic lattices) a dense
 // grid costs one complex multiply per sample and term (Chebyshev-style rotation recurrence),
 // not one call of sin per sample and neighbour.
+// Otherwise, when every offset is an integer combination of the lattice's basis vectors a_a
+// (the unit axes of line, square and cubic; a1 = (1, 0), a2 = (1/2, sqrt 3/2) of hex), the
+// phases of one evaluation come from the powers of exp(i x u.a_a) (a table per axis, its
+// entries recomputed directly every 16 powers): two complex multiplies per term instead of a
+// sin and a cos (the 3D all-directions searches spent 84 % of their time in sincos). The
+// values agree with the direct sin/cos to about 1e-14 (tests/dispersion/modified_wavenumber_test.cpp).
 
 #include <array>
 #include <complex>
@@ -42,9 +48,15 @@ struct ComplexSymbolValue {
   std::complex<double> dkbar;
 };
 
+/// How a ModifiedWavenumber evaluates the phases of non-integer projections: `fast` from the
+/// lattice phasors where the offsets allow it (see the top of this file), `direct` always by
+/// std::sin / std::cos (the reference the fast path is tested against).
+enum class PhaseEvaluation { fast, direct };
+
 class ModifiedWavenumber {
  public:
-  ModifiedWavenumber(const GradientOperator& op, const Vec3& direction, SymbolForm form);
+  ModifiedWavenumber(const GradientOperator& op, const Vec3& direction, SymbolForm form,
+                     PhaseEvaluation evaluation = PhaseEvaluation::fast);
   /// Directional form straight from its sine series kbar dx = sum_m c_m sin(s_m x): distinct
   /// s_m > 0 ascending, c_m = coefficients[m] (a sweep builds c_m(q) without the operator).
   /// Throws sphdrp::invalid_input when the sizes differ or an s_m is not finite and > 0.
@@ -82,6 +94,15 @@ class ModifiedWavenumber {
 
  private:
   void vector_at(double x, Vec3& g, Vec3& dg) const;
+  /// sin(s_m x) and cos(s_m x) of every term, in buffers of this thread (valid until the next
+  /// call on it): from the lattice phasors when the plan exists, else by std::sin/std::cos.
+  struct Phases {
+    const double* sn;
+    const double* cs;
+  };
+  [[nodiscard]] Phases phases(double x) const;
+  /// Finds the basis of `offsets` (one per term) and sets phasor_*; leaves no plan otherwise.
+  void plan_phasors(const std::vector<Vec3>& offsets, const Vec3& u);
 
   SymbolForm form_;
   int dim_;
@@ -90,6 +111,10 @@ class ModifiedWavenumber {
   std::vector<Vec3> cv_;        ///< vector coefficients (acoustic form)
   std::vector<Vec3> dense_cv_;  ///< C by integer harmonic (acoustic, integer case)
   bool integer_ = false;
+  int phasor_axes_ = 0;               ///< 0: no phasor plan (see the top of this file)
+  std::array<double, 3> phasor_t_{};  ///< u.a_a
+  std::array<int, 3> phasor_r_{};     ///< max |n_a| over the terms
+  std::vector<int> phasor_n_;         ///< per term and axis: n_a + phasor_r_[a]
   double bounds_[4] = {0, 0, 0, 0};
 };
 

@@ -145,7 +145,9 @@ SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSetti
   SweepResult result;
   result.points.resize(qs.size());
   unsigned threads = st.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : st.threads;
-  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, qs.size() / 16)));
+  // At least 16 q values per thread (1 for all directions, where each costs milliseconds or more).
+  const std::size_t per_thread = st.all_directions ? 1 : 16;
+  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, qs.size() / per_thread)));
 
   // q values done, counted by every thread; reported from this one (after each of its
   // points and once the workers have joined).
@@ -189,8 +191,10 @@ SweepResult sweep(const Kernel& kernel, const Lattice& lattice, const SweepSetti
   // Blocks of q are handed out on demand, which balances the cost (it grows with q) and lets
   // the threads that do run take over the blocks of one the machine does not schedule.
   // Each point depends on its q alone, so the result does not depend on who computes it.
+  // An all-directions point costs milliseconds to a second: one q per block, so that the
+  // threads end together (a 3D sweep's last blocks are its costliest).
   std::vector<std::thread> pool;
-  const std::size_t block = 32;
+  const std::size_t block = st.all_directions ? 1 : 32;
   std::atomic<std::size_t> next{0};
   auto drain = [&] {
     for (std::size_t b; (b = next.fetch_add(block)) < qs.size();) work(b, std::min(qs.size(), b + block));
