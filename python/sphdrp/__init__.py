@@ -41,7 +41,8 @@ try:
 except ImportError:
     _build_info = None
 
-__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "stability", "plan", "paper", "duct", "design",
+__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "stability", "plan", "rank", "paper", "duct",
+           "design",
            "Kernel", "have_core", "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
@@ -181,6 +182,14 @@ plan = _define(
     "dict\n    The problem, ``recommendation`` and ``best_builtin`` (None with ``builtin_reason``), "
     "``speedup_vs_builtin``, the table ``front`` as NumPy columns (with validate > 0 the table "
     "``validation`` and the list ``front``) and ``infeasible``.", _document,
+    python_defaults={"quiet": True})
+rank = _define(
+    "rank", "rank",
+    "``sphdrp rank``: every kernel on a lattice ranked per criterion (abs, phase, group) by its largest "
+    "k*dx over q = h/dx, with the best q, PPW, neighbours and the robustness band of q.",
+    "dict\n    The table ``ranking`` as NumPy columns (criterion, rank, kernel, q, kstar_dx, ppw, "
+    "neighbours, band_q_min, band_q_max, note), ``curves`` (every sweep: kernel, criterion, q, kstar_dx, "
+    "neighbours) and ``metadata``.", _document,
     python_defaults={"quiet": True})
 paper = _define(
     "paper", "paper",

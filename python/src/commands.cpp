@@ -26,6 +26,7 @@
 #include "sphdrp/api/output.hpp"
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
+#include "sphdrp/api/rank.hpp"
 #include "sphdrp/api/stability.hpp"
 #include "sphdrp/common/progress.hpp"
 #include "sphdrp/design/design.hpp"
@@ -201,6 +202,9 @@ const std::map<std::string, Command>& commands() {
     m.emplace("plan",
               document_command(api::plan_fields(), "plan",
                                [](const api::PlanRequest& r, const std::string& cl) { return api::plan(r, cl); }));
+    m.emplace("rank",
+              document_command(api::rank_fields(), "rank",
+                               [](const api::RankRequest& r, const std::string& cl) { return api::rank(r, cl); }));
     m.emplace("paper", Command{api::paper_fields().infos(), [](const Given& given) -> py::object {
                                  api::PaperRequest req;
                                  api::paper_fields().apply(req, given);

@@ -24,6 +24,7 @@
 #include "sphdrp/api/design.hpp"
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
+#include "sphdrp/api/rank.hpp"
 #include "sphdrp/api/stability.hpp"
 
 namespace {
@@ -48,6 +49,7 @@ std::vector<Table> tables() {
           {"sweep", api::sweep_fields().infos(), true},
           {"stability", api::stability_fields().infos(), true},
           {"plan", api::plan_fields().infos(), true},
+          {"rank", api::rank_fields().infos(), true},
           {"paper", api::paper_fields().infos(), false},
           {"design", api::design_fields().infos(), false},
           {"duct", sphdrp::acoustics::duct_fields().infos(), false}};

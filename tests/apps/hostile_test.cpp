@@ -31,6 +31,7 @@
 #include "sphdrp/api/design.hpp"
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
+#include "sphdrp/api/rank.hpp"
 #include "sphdrp/api/stability.hpp"
 #include "sphdrp/common/limits.hpp"
 
@@ -63,6 +64,10 @@ std::vector<HostileCommand> hostile_commands() {
        api::plan_fields().infos(),
        {"--fmax", "1000", "--c0", "340", "--distance", "17", "--max-phase-error", "0.1", "--quiet", "--no-refine",
         "--kernels", "cubic", "--q", "1.02", "--integrators", "leapfrog", "--cfl-fractions", "0.5"}},
+      {"rank",
+       api::rank_fields().infos(),
+       {"--kernels", "cubic", "--criteria", "abs", "--q-min", "1", "--q-max", "1.1", "--q-step", "0.05",
+        "--no-all-directions", "--quiet"}},
       {"design", api::design_fields().infos(), {"--max-evaluations", "20", "--starts", "1", "--quiet"}},
       {"duct",
        sphdrp::acoustics::duct_fields().infos(),

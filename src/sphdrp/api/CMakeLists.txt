@@ -10,6 +10,7 @@ add_library(sphdrp_api
   paper_report.cpp
   paper_results.cpp
   plan.cpp
+  rank.cpp
   stability.cpp
 )
 add_library(sphdrp::api ALIAS sphdrp_api)
