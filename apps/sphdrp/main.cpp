@@ -33,6 +33,7 @@ void register_stability(CLI::App& app);
 void register_plan(CLI::App& app);
 void register_resolve(CLI::App& app);
 void register_converge(CLI::App& app);
+void register_rank(CLI::App& app);
 
 namespace {
 
@@ -91,6 +92,7 @@ int main(int argc, char** argv) {
   register_plan(app);
   register_resolve(app);
   register_converge(app);
+  register_rank(app);
 
   sphdrp::cli::set_command_line(argc, argv);
   const std::string where = subcommand_path(app, argc, argv);

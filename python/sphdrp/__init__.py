@@ -23,7 +23,7 @@ from ._result import Result  # noqa: E402
 
 Result.__module__ = "sphdrp"  # shown as sphdrp.Result (help, signatures)
 
-__all__ = ["kernels", "kernels_eval", "kernels_conventions", "kernels_convert", "kernels_export", "curve", "kstar", "sweep", "stability", "plan", "resolve", "paper", "duct",
+__all__ = ["kernels", "kernels_eval", "kernels_conventions", "kernels_convert", "kernels_export", "curve", "kstar", "sweep", "stability", "plan", "resolve", "rank", "paper", "duct",
            "design", "converge", "Kernel", "Result", "have_core", "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
@@ -264,6 +264,16 @@ resolve = _define(
     ">>> import sphdrp\n>>> r = sphdrp.resolve(kernel='wendland_c2', hdx=1.3, correction='first-moment',\n"
     "...                    frequency=2000.0, wavelengths=20.0, phase_error_percent=1.0, dt_rule=0.25)\n"
     ">>> round(r['ppw'], 1), r['limiter']\n(135.9, 'kernel')")
+rank = _define(
+    "rank", "rank",
+    "``sphdrp rank``: every kernel on a lattice ranked per criterion (abs, phase, group) by its largest "
+    "k*dx over q = h/dx, with the best q, PPW, neighbours and the robustness band of q.",
+    "The table ``ranking`` as NumPy columns (criterion, rank, kernel, q, kstar_dx, ppw, "
+    "neighbours, band_q_min, band_q_max, note), ``curves`` (every sweep: kernel, criterion, q, kstar_dx, "
+    "neighbours) and ``metadata``.", _document,
+    ">>> import sphdrp\n>>> r = sphdrp.rank(kernels=['cubic'], criteria=['abs'], q_min=1.0, q_max=1.1, q_step=0.05,\n"
+    "...                 all_directions=False)\n>>> r['ranking']['kernel'].tolist(), r.units['kstar_dx']\n(['cubic'], '1')",
+    python_defaults={"quiet": True})
 paper = _define(
     "paper", "paper",
     "``sphdrp paper``: the paper's Figures 2-4 and its stated numbers beside the toolkit's. The files "

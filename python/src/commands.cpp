@@ -29,6 +29,7 @@
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
 #include "sphdrp/api/resolve.hpp"
+#include "sphdrp/api/rank.hpp"
 #include "sphdrp/api/stability.hpp"
 #include "sphdrp/common/progress.hpp"
 #include "sphdrp/common/quantities.hpp"
@@ -239,6 +240,9 @@ const std::map<std::string, Command>& commands() {
     m.emplace("resolve", document_command(
                              api::resolve_fields(), "resolve",
                              [](const api::ResolveRequest& r, const std::string& cl) { return api::resolve(r, cl); }));
+    m.emplace("rank",
+              document_command(api::rank_fields(), "rank",
+                               [](const api::RankRequest& r, const std::string& cl) { return api::rank(r, cl); }));
     m.emplace("paper", Command{api::paper_fields().infos(), [](const Given& given) -> py::object {
                                  api::PaperRequest req;
                                  api::paper_fields().apply(req, given);

@@ -20,5 +20,6 @@ if(TARGET sphdrp_cli_tests)
     units_test.cpp
     kernel_export_test.cpp
     converge_test.cpp
+    rank_test.cpp
   )
 endif()

@@ -27,6 +27,7 @@
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
 #include "sphdrp/api/resolve.hpp"
+#include "sphdrp/api/rank.hpp"
 #include "sphdrp/api/stability.hpp"
 
 namespace {
@@ -56,6 +57,7 @@ std::vector<Table> tables() {
           {"plan", api::plan_fields().infos(), true},
           {"resolve", api::resolve_fields().infos(), true},
           {"converge", api::converge_fields().infos(), true},
+          {"rank", api::rank_fields().infos(), true},
           {"paper", api::paper_fields().infos(), false},
           {"design", api::design_fields().infos(), false},
           {"duct", sphdrp::acoustics::duct_fields().infos(), false}};

@@ -34,6 +34,7 @@
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
 #include "sphdrp/api/resolve.hpp"
+#include "sphdrp/api/rank.hpp"
 #include "sphdrp/api/stability.hpp"
 #include "sphdrp/common/limits.hpp"
 
@@ -72,6 +73,10 @@ std::vector<HostileCommand> hostile_commands() {
        api::resolve_fields().infos(),
        {"--kernel", "wendland_c2", "--q", "1.3", "--correction", "first-moment", "--frequency", "2000", "--wavelengths",
         "20", "--phase-error-percent", "1"}},
+      {"rank",
+       api::rank_fields().infos(),
+       {"--kernels", "cubic", "--criteria", "abs", "--q-min", "1", "--q-max", "1.1", "--q-step", "0.05",
+        "--no-all-directions", "--quiet"}},
       {"design", api::design_fields().infos(), {"--max-evaluations", "20", "--starts", "1", "--quiet"}},
       {"duct",
        sphdrp::acoustics::duct_fields().infos(),

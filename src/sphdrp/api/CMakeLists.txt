@@ -13,6 +13,7 @@ add_library(sphdrp_api
   paper_results.cpp
   plan.cpp
   resolve.cpp
+  rank.cpp
   stability.cpp
 )
 add_library(sphdrp::api ALIAS sphdrp_api)
