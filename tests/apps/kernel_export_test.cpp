@@ -20,6 +20,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -154,9 +155,29 @@ TEST(KernelExportC, CompiledHeaderEvaluatesAsKernelsEval) {
   }
 }
 
+/// An export request (named members set, the others at their defaults).
+sphdrp::api::KernelExportRequest export_request(const std::string& kernel, const std::string& format,
+                                                const std::string& name = "") {
+  sphdrp::api::KernelExportRequest r;
+  r.kernel = kernel;
+  r.format = format;
+  r.name = name;
+  return r;
+}
+
+/// q from one convention's value: member `field` of the request set to `value`.
+double q_from(const std::string& kernel, int dim, std::optional<double> sphdrp::api::KernelConvertRequest::*field,
+              double value) {
+  sphdrp::api::KernelConvertRequest r;
+  r.kernel = kernel;
+  r.dim = dim;
+  r.*field = value;
+  return sphdrp::api::kernel_convert(r).q;
+}
+
 TEST(KernelExportC, HeaderHoldsTheSplineCoefficientsWith17Digits) {
   const sphdrp::api::KernelExport e =
-      sphdrp::api::kernel_export({.kernel = data_kernel("drp_square_abs"), .format = "c"}, "test");
+      sphdrp::api::kernel_export(export_request(data_kernel("drp_square_abs"), "c"), "test");
   EXPECT_EQ(e.name, "sphdrp_drp_square_abs");
   EXPECT_NE(e.text.find("#ifndef SPHDRP_DRP_SQUARE_ABS_H"), std::string::npos);
   EXPECT_NE(e.text.find("0.32258064516129031"), std::string::npos);  // the first inner knot, 1/3.1, 17 digits
@@ -188,26 +209,26 @@ TEST(KernelConvert, EachConventionRoundTrips) {
     for (int dim : {1, 2, 3}) {
       if (kernel.find("drp_square") != std::string::npos && dim != 2) continue;
       for (double q : {0.6, 1.02, 1.3, 2.7}) {
-        const api::KernelConversion c = api::kernel_convert({.kernel = kernel, .dim = dim, .q = q});
+        api::KernelConvertRequest req;
+        req.kernel = kernel;
+        req.dim = dim;
+        req.q = q;
+        const api::KernelConversion c = api::kernel_convert(req);
         EXPECT_EQ(c.q, q);
         EXPECT_EQ(c.pysph_hdx, q);
         EXPECT_EQ(c.dualsphysics_hdp, q);
         EXPECT_DOUBLE_EQ(c.support_radius_dx, c.kappa * q);
         EXPECT_DOUBLE_EQ(c.splishsplash_support_radius_particle_radii, 2.0 * c.kappa * q);
-        auto back = [&](api::KernelConvertRequest r) {
-          r.kernel = kernel;
-          r.dim = dim;
-          return api::kernel_convert(r).q;
-        };
-        EXPECT_EQ(back({.hdx = c.pysph_hdx}), q);
-        EXPECT_EQ(back({.hdp = c.dualsphysics_hdp}), q);
-        EXPECT_NEAR(back({.support_radius = c.splishsplash_support_radius_dx}), q, 1e-15 * q);
+        using R = api::KernelConvertRequest;
+        EXPECT_EQ(q_from(kernel, dim, &R::hdx, c.pysph_hdx), q);
+        EXPECT_EQ(q_from(kernel, dim, &R::hdp, c.dualsphysics_hdp), q);
+        EXPECT_NEAR(q_from(kernel, dim, &R::support_radius, c.splishsplash_support_radius_dx), q, 1e-15 * q);
         if (dim == 1) {
           EXPECT_FALSE(c.dualsphysics_coefh.has_value());
         } else {
           ASSERT_TRUE(c.dualsphysics_coefh.has_value());
           EXPECT_NEAR(*c.dualsphysics_coefh, q / std::sqrt(double(dim)), 1e-16 * q);
-          EXPECT_NEAR(back({.coefh = *c.dualsphysics_coefh}), q, 2e-16 * q);
+          EXPECT_NEAR(q_from(kernel, dim, &R::coefh, *c.dualsphysics_coefh), q, 2e-16 * q);
         }
       }
     }
@@ -287,10 +308,9 @@ TEST(KernelExportRefuses, BadInputByNameWithNoOutput) {
 
 TEST(KernelExportRefuses, ANameFromTheKernelThatIsNoIdentifierAsksForName) {
   // A kernel file named like a C keyword after sanitising still exports under an explicit name.
-  const sphdrp::api::KernelExport e =
-      sphdrp::api::kernel_export({.kernel = "cubic", .format = "pysph", .name = "MyCubic"}, "test");
+  const sphdrp::api::KernelExport e = sphdrp::api::kernel_export(export_request("cubic", "pysph", "MyCubic"), "test");
   EXPECT_NE(e.text.find("class MyCubic(object):"), std::string::npos);
-  EXPECT_THROW((void)sphdrp::api::kernel_export({.kernel = "cubic", .format = "pysph", .name = "None"}, "test"),
+  EXPECT_THROW((void)sphdrp::api::kernel_export(export_request("cubic", "pysph", "None"), "test"),
                sphdrp::invalid_input);
 }
 
