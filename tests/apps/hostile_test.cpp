@@ -352,7 +352,9 @@ TEST(HostileOutput, AFullDiskOnStandardOutputIsAnErrorForEveryCommand) {
         std::string("kstar --q 1.02"), std::string("sweep --q-min 1 --q-max 1.1 --q-step 0.05 --quiet"),
         std::string("stability --q 1.02"),
         std::string("plan --fmax 1000 --distance 17 --max-phase-error 0.1 --quiet --no-refine --kernels cubic "
-                    "--q 1.02 --integrators leapfrog --cfl-fractions 0.5"),
+                    "--q 1.02 --integrators leapfrog --cfl-fractions 0.5 --width 0.3"),
+        std::string("resolve --kernel wendland_c2 --q 1.3 --correction first-moment --frequency 2000 "
+                    "--wavelengths 20 --phase-error-percent 1"),
         std::string("design --max-evaluations 10 --starts 1 --quiet")}) {
     const CliRun r =
         sphdrp::test::run_shell("timeout 30 '" + std::string(SPHDRP_CLI) + "' " + args + " > /dev/full", false);

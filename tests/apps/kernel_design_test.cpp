@@ -323,6 +323,7 @@ TEST(KernelDesignPlan, KernelDirSkipsFilesOfAnotherLatticeAndListsThem) {
   req.max_phase_error = 0.1;
   req.kernels = {"cubic"};
   req.q = {1.02};
+  req.width = 0.3;  // given: no warning about the domain (tests/apps/stability_plan_api_test.cpp)
   req.kernel_dir = kdir.string();
   const sphdrp::api::Document doc = sphdrp::api::plan(req, "test");
   const std::string reason = "designed for the hex lattice; the plan's lattice is square";
@@ -348,7 +349,8 @@ TEST(KernelDesignPlan, KernelDirSkipsFilesOfAnotherLatticeAndListsThem) {
 
   // The command line: the same one line on stderr; --kernels with the hex file is refused.
   const std::string args = fmt::format(
-      "plan --fmax 1000 --distance 17 --max-phase-error 0.1 --kernels cubic --q 1.02 --kernel-dir '{}' --format json",
+      "plan --fmax 1000 --distance 17 --max-phase-error 0.1 --kernels cubic --q 1.02 --width 0.3 --kernel-dir '{}' "
+      "--format json",
       kdir.string());
   const CliRun r = run_cli(args);
   ASSERT_EQ(r.status, 0) << r.err;
