@@ -277,3 +277,16 @@ def test_no_library_message_spells_a_command_line_flag():
                     and path.name != "paper_report.cpp"):
                 offenders.append(f"{path.relative_to(ROOT)}: \"{lit}\"")
     assert not offenders, "\n".join(offenders)
+
+
+# ---- units in the files ----------------------------------------------------------------------
+
+def test_the_csv_units_are_the_results_units(sp, cli):
+    # The CLI's CSV carries '# units.<name>:' lines (column names unchanged); sphdrp.io reads
+    # them, and they equal the Python result's units.
+    from conftest import run_cli
+    from sphdrp import io
+    t = io.read_csv_text(run_cli(cli, "curve", "--kernel", "cubic", "--q", "1.02", "--n", "3").stdout)
+    assert t.columns == ["kdx", "kbar_dx", "abs_error", "phase_velocity", "group_velocity"]
+    units = sp.curve(kernel="cubic", q=1.02, n=3).units
+    assert t.units == units and t.units["kdx"] == "1"
