@@ -391,9 +391,16 @@ DirectionalMinimum deviating_point_all_directions(const GradientOperator& op, co
     best = {deviating_point(op, direction_vector(0.0), form, s), 0.0, 0.0};
     return best;
   }
+  // The minimising direction measured again uncapped, so that its k*dx is the one
+  // deviating_point(op, that direction, ...) gives, to the bit (a capped scan's last step, and
+  // so its root bracket, can differ).
+  auto uncapped = [&](DirectionalMinimum m) {
+    m.point = deviating_point(op, direction_vector(m.theta_deg, m.elevation_deg), form, s);
+    return m;
+  };
   if (lattice.dim() == 2)
-    return detail::minimum_over_sector_pruned(
-        lattice.symmetry_sector_deg(), [&](double th, double cap) { return measure(direction_vector(th), cap); });
+    return uncapped(detail::minimum_over_sector_pruned(
+        lattice.symmetry_sector_deg(), [&](double th, double cap) { return measure(direction_vector(th), cap); }));
   // 3D cubic: the grid of cubic_direction_grid(), its three corners first (the axis, the face
   // diagonal, the body diagonal: where the extremes usually are, so that the cap is low early),
   // then the rest in grid order.
@@ -417,7 +424,7 @@ DirectionalMinimum deviating_point_all_directions(const GradientOperator& op, co
     meter.advance();
   }
   meter.finish();
-  return best;
+  return uncapped(best);
 }
 
 }  // namespace sphdrp
