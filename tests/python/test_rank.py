@@ -78,3 +78,18 @@ def test_rank_errors_match_cli(sp, cli, args, kw):
 def test_rank_exported(sp):
     assert "rank" in sp.__all__
     assert "robustness band" in sp.rank.__doc__
+
+
+def test_fig_rank_script_from_saved_json(sp, cli, tmp_path):
+    from conftest import run_script
+    data = tmp_path / "rank"
+    data.mkdir()
+    run_cli(cli, "rank", "--lattice", "square", "--kernels", "cubic,quintic", "--q-min", "0.8", "--q-max", "1.4",
+            "--q-step", "0.1", "--curves", "--quiet", "--format", "json", "--out", str(data / "rank_square.json"))
+    out = tmp_path / "fig"
+    p = run_script("fig_rank.py", "--data", str(data), "--lattices", "square", "--out", str(out))
+    assert p.returncode == 0, p.stderr
+    assert out.with_suffix(".png").stat().st_size > 0
+    table = (tmp_path / "fig_square.csv").read_text().splitlines()
+    assert table[1].startswith("criterion,rank,kernel,q,")
+    assert len(table) == 2 + 6  # 3 criteria x 2 kernels
