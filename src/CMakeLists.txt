@@ -29,6 +29,7 @@ add_library(sphdrp_core
   sphdrp/dispersion/time_integrator.cpp
   sphdrp/dispersion/fully_discrete.cpp
   sphdrp/dispersion/resolution.cpp
+  sphdrp/wcsph/linear_wcsph.cpp
 )
 add_library(sphdrp::core ALIAS sphdrp_core)
 set_target_properties(sphdrp_core PROPERTIES EXPORT_NAME core) # exported as sphdrp::core
@@ -43,6 +44,9 @@ target_include_directories(sphdrp_core PUBLIC
 target_link_libraries(sphdrp_core
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt PkgConfig::GSL $<BUILD_INTERFACE:sphdrp_warnings>)
+# Eigen is PRIVATE (header-only): the moving-particle analysis (wcsph/linear_wcsph.cpp) solves
+# its small eigenproblems inside the .cpp; no Eigen type reaches a header.
+target_link_libraries(sphdrp_core PRIVATE Eigen3::Eigen)
 
 # Further libraries, one folder each (sphdrp::api, sphdrp::design over NLopt,
 # sphdrp::acoustics over FFTW, sphdrp::plan), add themselves when present.

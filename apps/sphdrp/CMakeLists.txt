@@ -16,6 +16,7 @@ add_executable(sphdrp
   cmd_design.cpp
   cmd_stability.cpp
   cmd_plan.cpp
+  cmd_wcsph.cpp
 )
 find_package(CLI11 QUIET CONFIG) # Debian's libcli11-dev is header-only; the config is optional
 target_link_libraries(sphdrp PRIVATE sphdrp::api sphdrp::core fmt::fmt sphdrp_warnings)

@@ -31,6 +31,7 @@ void register_paper(CLI::App& app);
 void register_design(CLI::App& app);
 void register_stability(CLI::App& app);
 void register_plan(CLI::App& app);
+void register_wcsph(CLI::App& app);
 
 namespace {
 
@@ -87,6 +88,7 @@ int main(int argc, char** argv) {
   register_design(app);
   register_stability(app);
   register_plan(app);
+  register_wcsph(app);
 
   sphdrp::cli::set_command_line(argc, argv);
   const std::string where = subcommand_path(app, argc, argv);

@@ -41,7 +41,7 @@ try:
 except ImportError:
     _build_info = None
 
-__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "stability", "plan", "paper", "duct", "design",
+__all__ = ["kernels", "kernels_eval", "curve", "kstar", "sweep", "stability", "wcsph", "plan", "paper", "duct", "design",
            "Kernel", "have_core", "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
@@ -173,6 +173,15 @@ stability = _define(
     "and the CFL number; with q_min, q_max, q_step the table ``limits`` against q instead.",
     "dict\n    max_symbol_norm, kdx_at_max_*, upper_bound, cfl_max_leapfrog, cfl_max_rk4, the list "
     "``limits`` and the table ``points`` (or ``limits``) as NumPy columns.", _document)
+wcsph = _define(
+    "wcsph", "wcsph",
+    "``sphdrp wcsph``: the linear dispersion and damping of weakly-compressible SPH with moving "
+    "particles (background pressure, artificial and laminar viscosity, density diffusion, first-moment "
+    "correction; semi-discrete or through one step of leapfrog, rk4 or verlet at ``cfl``).",
+    "dict\n    The model's fields, max_growth_rate, unstable and the table ``modes`` (kdx, mode, c_phase, "
+    "c_group, growth_rate, unstable) as NumPy columns.", _document,
+    ">>> import sphdrp\n>>> w = sphdrp.wcsph(kernel='cubic', q=1.3, lattice='line', kdx=[0.5])\n"
+    ">>> w['mode'][0]\n'longitudinal'")
 plan = _define(
     "plan", "plan",
     "``sphdrp plan``: the cheapest kernel, q, dx, dt and integrator whose predicted phase error over "

@@ -27,6 +27,7 @@
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
 #include "sphdrp/api/stability.hpp"
+#include "sphdrp/api/wcsph.hpp"
 #include "sphdrp/common/progress.hpp"
 #include "sphdrp/design/design.hpp"
 #include "sphdrp/kernels/kernel_file.hpp"
@@ -198,6 +199,9 @@ const std::map<std::string, Command>& commands() {
                                             [](const api::StabilityRequest& r, const std::string& cl) {
                                               return api::stability(r, cl);
                                             }));
+    m.emplace("wcsph",
+              document_command(api::wcsph_fields(), "wcsph",
+                               [](const api::WcsphRequest& r, const std::string& cl) { return api::wcsph(r, cl); }));
     m.emplace("plan",
               document_command(api::plan_fields(), "plan",
                                [](const api::PlanRequest& r, const std::string& cl) { return api::plan(r, cl); }));

@@ -32,6 +32,7 @@
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
 #include "sphdrp/api/stability.hpp"
+#include "sphdrp/api/wcsph.hpp"
 #include "sphdrp/common/limits.hpp"
 
 namespace {
@@ -59,6 +60,7 @@ std::vector<HostileCommand> hostile_commands() {
       {"kstar", api::kstar_fields().infos(), {"--q", "1.02"}},
       {"sweep", api::sweep_fields().infos(), {"--q-min", "1", "--q-max", "1.1", "--q-step", "0.05", "--quiet"}},
       {"stability", api::stability_fields().infos(), {"--q", "1.02"}},
+      {"wcsph", api::wcsph_fields().infos(), {"--q", "1.3", "--n", "3"}},
       {"plan",
        api::plan_fields().infos(),
        {"--fmax", "1000", "--c0", "340", "--distance", "17", "--max-phase-error", "0.1", "--quiet", "--no-refine",

@@ -328,6 +328,32 @@ TEST_P(KernelProperties, DerivativeMatchesCentralFiniteDifference) {
   EXPECT_GT(checked, 500);
 }
 
+TEST_P(KernelProperties, SecondDerivativeMatchesCentralFiniteDifference) {
+  // The Hessian of the moving-particle analysis (sphdrp/wcsph) needs w''. Fourth-order central
+  // difference of dwdq against d2wdq2 away from the integer breakpoints (where the third
+  // derivative jumps), one derivative up from the first-derivative test; and the chain rule.
+  const Kernel k = kernel();
+  const int d = dim();
+  const double kappa = k.support_factor();
+  const double delta = 1e-3;
+  const double scale = std::max(1.0, std::abs(k.d2wdq2(0.3, d))) * reference_w0(name());
+  int checked = 0;
+  for (int i = 1; i < 600; ++i) {
+    const double q = kappa * i / 600.0;
+    if (std::abs(q - std::round(q)) < 5 * delta) continue;
+    const double fd =
+        (-k.dwdq(q + 2 * delta, d) + 8 * k.dwdq(q + delta, d) - 8 * k.dwdq(q - delta, d) + k.dwdq(q - 2 * delta, d)) /
+        (12 * delta);
+    EXPECT_TRUE(IsNear(k.d2wdq2(q, d), fd, 1e-8 * scale)) << "q = " << q;
+    const double h = 0.37;
+    EXPECT_TRUE(
+        IsNear(k.second_derivative(q * h, h, d), k.sigma(d) / std::pow(h, d + 2) * k.d2wdq2(q, d), 1e-15, 1e-12));
+    ++checked;
+  }
+  EXPECT_GT(checked, 500);
+  EXPECT_EQ(k.d2wdq2(kappa * 1.01, d), 0.0);
+}
+
 TEST_P(KernelProperties, LongDoubleShapesAgreeWithDouble) {
   const Kernel k = kernel();
   const int d = dim();

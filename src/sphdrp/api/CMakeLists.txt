@@ -11,6 +11,7 @@ add_library(sphdrp_api
   paper_results.cpp
   plan.cpp
   stability.cpp
+  wcsph.cpp
 )
 add_library(sphdrp::api ALIAS sphdrp_api)
 set_target_properties(sphdrp_api PROPERTIES EXPORT_NAME api) # exported as sphdrp::api

@@ -27,6 +27,13 @@ T cubic_dwdq(T q) {
   return T(0);
 }
 
+template <class T>
+T cubic_d2wdq2(T q) {
+  if (q < T(1)) return T(-3) + T(4.5) * q;
+  if (q < T(2)) return T(1.5) * (T(2) - q);
+  return T(0);
+}
+
 /// Quintic spline M6 (Morris 1996), support 3: (3-q)^5 - 6(2-q)^5 + 15(1-q)^5, terms dropped
 /// past q = 1 and 2; sigma = 1/120, 7/(478 pi), 1/(120 pi).
 template <class T>
@@ -60,6 +67,24 @@ T quintic_dwdq(T q) {
   if (q < T(1)) {
     const T a = T(1) - q;
     s -= T(75) * a * a * a * a;
+  }
+  return s;
+}
+
+template <class T>
+T quintic_d2wdq2(T q) {
+  T s = T(0);
+  if (q < T(3)) {
+    const T a = T(3) - q;
+    s += T(20) * a * a * a;
+  }
+  if (q < T(2)) {
+    const T a = T(2) - q;
+    s -= T(120) * a * a * a;
+  }
+  if (q < T(1)) {
+    const T a = T(1) - q;
+    s += T(300) * a * a * a;
   }
   return s;
 }
@@ -125,6 +150,36 @@ T wendland_dwdq(int order, bool one_d, T q) {
   }
 }
 
+template <class T>
+T wendland_d2wdq2(int order, bool one_d, T q) {
+  if (q >= T(2)) return T(0);
+  const T t = T(1) - q / T(2);
+  // d^2/dq^2 t^n P(q) = t^(n-2) (n (n-1)/4 P - n t P' + t^2 P'')
+  auto combine = [&](int n, T p, T dp, T d2p) {
+    return ipow(t, n - 2) * (T(n * (n - 1)) / T(4) * p - T(n) * t * dp + t * t * d2p);
+  };
+  if (one_d) {
+    switch (order) {
+      case 2:
+        return combine(3, T(1.5) * q + T(1), T(1.5), T(0));
+      case 4:
+        return combine(5, T(2) * q * q + T(2.5) * q + T(1), T(4) * q + T(2.5), T(4));
+      default:
+        return combine(7, T(21) / T(8) * q * q * q + T(19) / T(4) * q * q + T(3.5) * q + T(1),
+                       T(63) / T(8) * q * q + T(19) / T(2) * q + T(3.5), T(63) / T(4) * q + T(19) / T(2));
+    }
+  }
+  switch (order) {
+    case 2:
+      return combine(4, T(2) * q + T(1), T(2), T(0));
+    case 4:
+      return combine(6, T(35) / T(12) * q * q + T(3) * q + T(1), T(35) / T(6) * q + T(3), T(35) / T(6));
+    default:
+      return combine(8, T(4) * q * q * q + T(25) / T(4) * q * q + T(4) * q + T(1), T(12) * q * q + T(12.5) * q + T(4),
+                     T(24) * q + T(12.5));
+  }
+}
+
 /// Gaussian exp(-q^2) truncated at q = 3.
 template <class T>
 T gaussian_w(T q) {
@@ -133,6 +188,10 @@ T gaussian_w(T q) {
 template <class T>
 T gaussian_dwdq(T q) {
   return q < T(3) ? T(-2) * q * std::exp(-q * q) : T(0);
+}
+template <class T>
+T gaussian_d2wdq2(T q) {
+  return q < T(3) ? (T(4) * q * q - T(2)) * std::exp(-q * q) : T(0);
 }
 
 }  // namespace sphdrp::shapes

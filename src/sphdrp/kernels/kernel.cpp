@@ -30,6 +30,7 @@ class CubicShape final : public KernelShape {
   bool supports_dim(int dim) const override { return dim >= 1 && dim <= 3; }
   double w(double q, int) const override { return shapes::cubic_w(q); }
   double dwdq(double q, int) const override { return shapes::cubic_dwdq(q); }
+  double d2wdq2(double q, int) const override { return shapes::cubic_d2wdq2(q); }
   double sigma(int dim) const override {
     check_dim(dim);
     if (literal_) {
@@ -63,6 +64,7 @@ class QuinticShape final : public KernelShape {
   bool supports_dim(int dim) const override { return dim >= 1 && dim <= 3; }
   double w(double q, int) const override { return shapes::quintic_w(q); }
   double dwdq(double q, int) const override { return shapes::quintic_dwdq(q); }
+  double d2wdq2(double q, int) const override { return shapes::quintic_d2wdq2(q); }
   double sigma(int dim) const override {
     check_dim(dim);
     // Morris (1996): 1/120, 7/(478 pi), 1/(120 pi) (the often copied 3D 3/(359 pi) is 0.28 % off).
@@ -84,6 +86,7 @@ class WendlandShape final : public KernelShape {
   bool supports_dim(int dim) const override { return dim >= 1 && dim <= 3; }
   double w(double q, int dim) const override { return shapes::wendland_w(order_, dim == 1, q); }
   double dwdq(double q, int dim) const override { return shapes::wendland_dwdq(order_, dim == 1, q); }
+  double d2wdq2(double q, int dim) const override { return shapes::wendland_d2wdq2(order_, dim == 1, q); }
   double sigma(int dim) const override {
     check_dim(dim);
     // Dehnen & Aly (2012) Table 1, rescaled to support 2h (docs/references.md).
@@ -128,6 +131,7 @@ class GaussianShape final : public KernelShape {
   bool supports_dim(int dim) const override { return dim >= 1 && dim <= 3; }
   double w(double q, int) const override { return shapes::gaussian_w(q); }
   double dwdq(double q, int) const override { return shapes::gaussian_dwdq(q); }
+  double d2wdq2(double q, int) const override { return shapes::gaussian_d2wdq2(q); }
   double sigma(int dim) const override {
     check_dim(dim);
     // Renormalised over the truncated support q < R = 3:
@@ -178,6 +182,13 @@ double Kernel::derivative(double r, double h, int dim) const {
   const double s = sigma(dim);
   if (std::abs(r) >= support_radius(h)) return 0.0;  // see value()
   return s / std::pow(h, dim + 1) * shape_->dwdq(std::abs(r) / h, dim);
+}
+
+double Kernel::second_derivative(double r, double h, int dim) const {
+  if (!(h > 0.0) || !std::isfinite(h)) throw invalid_input("", fmt::format("h: {} must be finite and > 0", h));
+  const double s = sigma(dim);
+  if (std::abs(r) >= support_radius(h)) return 0.0;  // see value()
+  return s / std::pow(h, dim + 2) * shape_->d2wdq2(std::abs(r) / h, dim);
 }
 
 std::vector<std::string> builtin_kernel_names() {

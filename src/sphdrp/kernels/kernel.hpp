@@ -33,6 +33,9 @@ class KernelShape {
   [[nodiscard]] virtual double w(double q, int dim) const = 0;
   /// dw/dq; zero for q >= kappa.
   [[nodiscard]] virtual double dwdq(double q, int dim) const = 0;
+  /// d^2w/dq^2; zero for q >= kappa (the kernel's Hessian, for the moving-particle analysis of
+  /// sphdrp/wcsph: a background pressure acts through it).
+  [[nodiscard]] virtual double d2wdq2(double q, int dim) const = 0;
   /// sigma_d in W = sigma_d/h^d w(r/h).
   [[nodiscard]] virtual double sigma(int dim) const = 0;
   /// sigma_d written as a formula, for listings ("10/(7 pi)").
@@ -68,6 +71,7 @@ class Kernel {
   /// Shape w(q) and its derivative (unnormalised).
   [[nodiscard]] double w(double q, int dim) const { return shape_->w(q, dim); }
   [[nodiscard]] double dwdq(double q, int dim) const { return shape_->dwdq(q, dim); }
+  [[nodiscard]] double d2wdq2(double q, int dim) const { return shape_->d2wdq2(q, dim); }
   /// Normalisation sigma_d. Throws sphdrp::invalid_input if dim is not supported.
   [[nodiscard]] double sigma(int dim) const;
 
@@ -75,6 +79,8 @@ class Kernel {
   [[nodiscard]] double value(double r, double h, int dim) const;
   /// dW/dr (r, h) in dimension dim.
   [[nodiscard]] double derivative(double r, double h, int dim) const;
+  /// d^2W/dr^2 (r, h) in dimension dim.
+  [[nodiscard]] double second_derivative(double r, double h, int dim) const;
 
   [[nodiscard]] const KernelShape& shape() const { return *shape_; }
 

@@ -89,6 +89,7 @@ class SplineKernelShape final : public KernelShape {
   bool supports_dim(int dim) const override;
   double w(double q, int dim) const override;
   double dwdq(double q, int dim) const override;
+  double d2wdq2(double q, int) const override { return spline_.eval(q, 2); }
   double sigma(int dim) const override;
   std::string sigma_text(int dim) const override;
   std::string source() const override { return info_.source; }
