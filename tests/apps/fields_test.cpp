@@ -25,6 +25,7 @@
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
 #include "sphdrp/api/stability.hpp"
+#include "sphdrp/api/wcsph.hpp"
 
 namespace {
 
@@ -47,6 +48,7 @@ std::vector<Table> tables() {
           {"kstar", api::kstar_fields().infos(), true},
           {"sweep", api::sweep_fields().infos(), true},
           {"stability", api::stability_fields().infos(), true},
+          {"wcsph", api::wcsph_fields().infos(), true},
           {"plan", api::plan_fields().infos(), true},
           {"paper", api::paper_fields().infos(), false},
           {"design", api::design_fields().infos(), false},

@@ -88,7 +88,7 @@ TEST(WcsphCli, CsvColumnsAndTheAcousticIdentity) {
 
 TEST(WcsphCli, AnUnstableCflIsReportedNotRefused) {
   const auto r =
-      run_cli("wcsph --kernel cubic --q 1.3 --lattice line --integrator leapfrog --cfl 3 --kdx 3 --format csv");
+      run_cli("wcsph --kernel cubic --q 1.3 --lattice line --integrator leapfrog --cfl 5 --kdx 1.5 --format csv");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto rows = wcsph_csv_rows(r.out);
   ASSERT_EQ(rows.size(), 3u);

@@ -11,7 +11,7 @@ import pytest
 from conftest import run_cli
 
 COMMANDS = {"kernels_eval": "kernels eval", "curve": "curve", "kstar": "kstar", "sweep": "sweep",
-            "stability": "stability", "plan": "plan", "paper": "paper", "design": "design", "duct": "duct"}
+            "stability": "stability", "wcsph": "wcsph", "plan": "plan", "paper": "paper", "design": "design", "duct": "duct"}
 PYTHON_DEFAULTS = {name: {"quiet": True} for name in ("design", "duct", "kstar", "sweep", "plan")}
 
 
