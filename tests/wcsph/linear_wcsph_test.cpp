@@ -184,7 +184,9 @@ TEST(LinearWcsph, TransverseModeAndBackgroundPressure) {
       const double expected = 2.0 * R * hyy;  // omega^2 = -K_yy = 2 R Hs_yy
       const Mode t = mode_of(w.modes({x, 0, 0}), ModeKind::transverse);
       EXPECT_TRUE(IsNear(omega_squared(t), expected, 1e-13)) << "R = " << R << " x = " << x;
-      if (R == 0.0) EXPECT_EQ(t.omega, Complex(0.0, 0.0));
+      if (R == 0.0) {
+        EXPECT_EQ(t.omega, Complex(0.0, 0.0));
+      }
     }
   }
 }
