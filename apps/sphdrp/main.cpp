@@ -34,6 +34,7 @@ void register_plan(CLI::App& app);
 void register_resolve(CLI::App& app);
 void register_converge(CLI::App& app);
 void register_rank(CLI::App& app);
+void register_wcsph(CLI::App& app);
 
 namespace {
 
@@ -93,6 +94,7 @@ int main(int argc, char** argv) {
   register_resolve(app);
   register_converge(app);
   register_rank(app);
+  register_wcsph(app);
 
   sphdrp::cli::set_command_line(argc, argv);
   const std::string where = subcommand_path(app, argc, argv);

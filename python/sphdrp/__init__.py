@@ -23,7 +23,7 @@ from ._result import Result  # noqa: E402
 
 Result.__module__ = "sphdrp"  # shown as sphdrp.Result (help, signatures)
 
-__all__ = ["kernels", "kernels_eval", "kernels_conventions", "kernels_convert", "kernels_export", "curve", "kstar", "sweep", "stability", "plan", "resolve", "rank", "paper", "duct",
+__all__ = ["kernels", "kernels_eval", "kernels_conventions", "kernels_convert", "kernels_export", "curve", "kstar", "sweep", "stability", "wcsph", "plan", "resolve", "rank", "paper", "duct",
            "design", "converge", "Kernel", "Result", "have_core", "cli_path", "__version__"]
 
 __version__ = getattr(_core, "__version__", "unknown")
@@ -233,6 +233,15 @@ stability = _define(
                        "cfl_max", "dt_max", "integrator", "cfl", "cfl_fraction", "kdx", "kbar_dx", "nu",
                        "amplification", "kbar_eff_dx", "phase_velocity", "group_velocity", "semi_phase_velocity",
                        "semi_group_velocity", "stable"))
+wcsph = _define(
+    "wcsph", "wcsph",
+    "``sphdrp wcsph``: the linear dispersion and damping of weakly-compressible SPH with moving "
+    "particles (background pressure, artificial and laminar viscosity, density diffusion, first-moment "
+    "correction; semi-discrete or through one step of leapfrog, rk4 or verlet at ``cfl``).",
+    "The model's fields, max_growth_rate, unstable and the table ``modes`` (kdx, mode, c_phase, "
+    "c_group, growth_rate, unstable) as NumPy columns.", _document,
+    ">>> import sphdrp\n>>> w = sphdrp.wcsph(kernel='cubic', q=1.3, lattice='line', kdx=[0.5])\n"
+    ">>> w['mode'][0]\n'longitudinal'")
 plan = _define(
     "plan", "plan",
     "``sphdrp plan``: the cheapest kernel, q, dx, dt and integrator whose predicted phase error over "

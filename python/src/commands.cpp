@@ -31,6 +31,7 @@
 #include "sphdrp/api/resolve.hpp"
 #include "sphdrp/api/rank.hpp"
 #include "sphdrp/api/stability.hpp"
+#include "sphdrp/api/wcsph.hpp"
 #include "sphdrp/common/progress.hpp"
 #include "sphdrp/common/quantities.hpp"
 #include "sphdrp/design/design.hpp"
@@ -234,6 +235,9 @@ const std::map<std::string, Command>& commands() {
                                             [](const api::StabilityRequest& r, const std::string& cl) {
                                               return api::stability(r, cl);
                                             }));
+    m.emplace("wcsph",
+              document_command(api::wcsph_fields(), "wcsph",
+                               [](const api::WcsphRequest& r, const std::string& cl) { return api::wcsph(r, cl); }));
     m.emplace("plan",
               document_command(api::plan_fields(), "plan",
                                [](const api::PlanRequest& r, const std::string& cl) { return api::plan(r, cl); }));

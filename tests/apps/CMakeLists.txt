@@ -21,5 +21,6 @@ if(TARGET sphdrp_cli_tests)
     kernel_export_test.cpp
     converge_test.cpp
     rank_test.cpp
+    wcsph_cli_test.cpp
   )
 endif()

@@ -29,6 +29,7 @@
 #include "sphdrp/api/resolve.hpp"
 #include "sphdrp/api/rank.hpp"
 #include "sphdrp/api/stability.hpp"
+#include "sphdrp/api/wcsph.hpp"
 
 namespace {
 
@@ -54,6 +55,7 @@ std::vector<Table> tables() {
           {"kstar", api::kstar_fields().infos(), true},
           {"sweep", api::sweep_fields().infos(), true},
           {"stability", api::stability_fields().infos(), true},
+          {"wcsph", api::wcsph_fields().infos(), true},
           {"plan", api::plan_fields().infos(), true},
           {"resolve", api::resolve_fields().infos(), true},
           {"converge", api::converge_fields().infos(), true},
