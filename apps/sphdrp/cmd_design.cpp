@@ -34,6 +34,7 @@ void register_design(CLI::App& app) {
     sphdrp::cli::refuse_input_as_output(fields->given(), o.out);
     api::check_output_file(o.out);  // a FIFO or device is refused before the optimisation, not replaced
     const sphdrp::design::DesignResult res = sphdrp::design::design_kernel(r);
+    sphdrp::cli::print_warnings(table.command, res.warnings);  // also in the file's notes
     {
       const sphdrp::cli::DeferSignals whole_or_nothing;  // the file is replaced whole or not at all
       api::write_output(sphdrp::to_json(res.file), o.out);

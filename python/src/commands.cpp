@@ -234,6 +234,7 @@ const std::map<std::string, Command>& commands() {
                           res.emplace(design::design_kernel(r));
                           text = to_json(res->file);
                         }
+                        warn(res->warnings);  // also in the file's notes
                         py::dict d;
                         d["json"] = text;
                         d["kernel"] = py::cast(res->kernel);

@@ -17,5 +17,6 @@ if(TARGET sphdrp_cli_tests)
     kernel_design_test.cpp
     progress_cli_test.cpp
     hostile_test.cpp
+    design_target_cli_test.cpp
   )
 endif()

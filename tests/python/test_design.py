@@ -28,6 +28,8 @@ def _comparable(file: dict) -> dict:
     f = json.loads(json.dumps(file))
     f.get("provenance", {}).pop("command", None)
     f.get("provenance", {}).pop("elapsed_s", None)
+    for t in f.get("radius_search", {}).get("tried", []):
+        t.pop("elapsed_s", None)
     return f
 
 
@@ -119,4 +121,34 @@ def test_fully_discrete_design_equals_cli(design, cli, tmp_path):
      dict(integrator="leapfrog", cfl=1, criterion="phase", robust_q=0.1)),
 ])
 def test_fully_discrete_errors_match_cli(design, cli, tmp_path, args, kw):
+    test_design_errors_match_cli(design, cli, tmp_path, args, kw)
+
+
+# --target-ppw: the radius chosen by lattice shells (the line: 1.1, 2.1, 3.1 dx for 4.5 PPW).
+def test_target_ppw_equals_cli_and_records_every_radius(design, cli, tmp_path):
+    out = tmp_path / "t.json"
+    run_cli(cli, "design", "--target-ppw", "4.5", "--out", str(out), "--quiet")
+    r = design(target_ppw=4.5)
+    f = r["file"]
+    assert _comparable(json.loads(out.read_text())) == _comparable(f)
+    s = f["radius_search"]
+    assert [t["radius"] for t in s["tried"]] == [1.1, 2.1, 3.1]
+    assert s["tried"][-1]["kstar_dx"] >= s["target_kstar_dx"] > s["tried"][-2]["kstar_dx"]
+    assert f["design"]["radius"] == 3.1
+
+
+def test_a_radius_without_a_new_shell_warns(design):
+    with pytest.warns(UserWarning, match="^radius 3.6 adds no lattice shell over radius 3.1: "):
+        r = design(radius=3.6)
+    assert r["file"]["notes"][0].startswith("radius 3.6 adds no lattice shell")
+
+
+@pytest.mark.parametrize("args,kw", [
+    (["--target-ppw", "4", "--radius", "3.1"], dict(target_ppw=4, radius=3.1)),
+    (["--target-ppw", "nan"], dict(target_ppw=float("nan"))),
+    (["--target-ppw", "2"], dict(target_ppw=2)),
+    (["--target-ppw", "4", "--max-radius", "2.5"], dict(target_ppw=4, max_radius=2.5)),
+    (["--max-radius", "3"], dict(max_radius=3)),
+])
+def test_target_ppw_errors_match_cli(design, cli, tmp_path, args, kw):
     test_design_errors_match_cli(design, cli, tmp_path, args, kw)

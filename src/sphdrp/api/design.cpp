@@ -48,6 +48,23 @@ const FieldTable<DesignOptions>& design_fields() {
          .default_note = "R/2 (support factor kappa = 2)"},
         [](auto& r) -> auto& { return r.q; });
     add(
+        {.name = "target_ppw",
+         .help = "choose the radius: design at one radius per lattice shell (R = shell distance + 0.1 dx), smallest "
+                 "first, up to `max_radius`, and keep the first design whose measured k*dx >= 2 pi / P (P points per "
+                 "wavelength); q = R/2 at each. Every radius tried, its neighbours and k*dx are in the file's "
+                 "radius_search; a target no radius reaches exits 2 naming the best PPW and its radius",
+         .range = "finite and > 2 (2 is the Nyquist limit)",
+         .excludes = {"radius", "q"},
+         .default_note = "off: the design is at `radius`"},
+        [](auto& r) -> auto& { return r.target_ppw; });
+    add(
+        {.name = "max_radius",
+         .help = "with `target_ppw`: the largest support radius tried (each radius costs one design, more with more "
+                 "neighbours)",
+         .range = "in (1, 6]",
+         .default_note = "6"},
+        [](auto& r) -> auto& { return r.max_radius; });
+    add(
         {.name = "directions",
          .help = "wave directions sampled over the lattice's symmetry sector (2D: azimuths; 3D: azimuths x elevations)",
          .range = "an integer in 1..91",
@@ -69,7 +86,9 @@ const FieldTable<DesignOptions>& design_fields() {
         [](auto& r) -> auto& { return r.eta; });
     add(
         {.name = "criterion",
-         .help = "abs: |kbar dx - k dx| <= tol; phase: |kbar/k - 1| <= tol",
+         .help = "abs: |kbar dx - k dx| <= tol; phase: |kbar/k - 1| <= tol. For time-domain runs use phase (or a fully "
+                 "discrete design, `integrator`): abs allows a relative phase-speed error up to tol/(k dx) at small k "
+                 "dx, which a pulse's well-resolved waves accumulate over distance",
          .range = "abs, phase",
          .choices = {"abs", "phase"}},
         [](auto& r) -> auto& { return r.criterion; });
@@ -176,6 +195,9 @@ design::DesignRequest design_request(const DesignOptions& o, const std::string& 
   }
   require_finite_positive("radius", o.radius);
   r.radius = o.radius;
+  r.target_ppw = o.target_ppw;  // design::validate checks its range and that `q` is not given
+  if (o.max_radius && !o.target_ppw) throw invalid_input("max_radius", "only with `target_ppw` (the radius search)");
+  r.max_radius = o.max_radius.value_or(r.max_radius);
   // From R/1000 (a support of 1000 h): a subnormal q makes the support R/q infinite.
   if (o.q && (!std::isfinite(*o.q) || !(*o.q >= o.radius / 1000.0)))
     throw invalid_input("q", fmt::format("{} must be finite and in [R/1000, R] (R = `radius` {})", *o.q, o.radius));

@@ -18,6 +18,8 @@ struct DesignOptions {
   std::optional<std::string> lattice;  ///< line|square|hex|cubic; default by dim
   double radius = 3.1;
   std::optional<double> q;
+  std::optional<double> target_ppw;  ///< choose the radius for this PPW (excludes radius, q)
+  std::optional<double> max_radius;  ///< cap of that search; default 6 dx
   std::optional<int> directions;
   std::string objective = "kstar";
   std::string eta = "sweep";

@@ -7,6 +7,7 @@ add_library(sphdrp_design
   measurement.cpp
   shape_model.cpp
   nlopt_solver.cpp
+  radius_search.cpp
 )
 add_library(sphdrp::design ALIAS sphdrp_design)
 set_target_properties(sphdrp_design PROPERTIES EXPORT_NAME design) # exported as sphdrp::design

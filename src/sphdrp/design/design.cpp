@@ -1,5 +1,6 @@
 // design_kernel: the request validated (design_problem.cpp), the problem built on its lattice,
-// searched (search.cpp) and the result measured (measurement.cpp).
+// searched (search.cpp) and the result measured (measurement.cpp); with a target PPW, the radius
+// chosen by radius_search.cpp.
 #include "sphdrp/design/design.hpp"
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 
 #include "sphdrp/design/design_problem.hpp"
 #include "sphdrp/design/measurement.hpp"
+#include "sphdrp/design/radius_search.hpp"
 #include "sphdrp/design/search.hpp"
 
 #ifndef SPHDRP_VERSION
@@ -19,6 +21,23 @@ namespace sphdrp::design {
 
 DesignResult design_kernel(const DesignRequest& request) {
   validate(request);
+  if (request.target_ppw) return detail::design_for_target(request);
+  DesignResult out = detail::design_at_radius(request);
+  if (const std::string w = no_new_shell_warning(request); !w.empty()) {
+    out.warnings.push_back(w);
+    out.file.notes.push_back(w);
+  }
+  if (request.criterion == Criterion::abs && !request.integrator) {
+    const std::string note = criterion_note(request);
+    if (request.progress) request.progress("design: note: " + note);
+    out.file.notes.push_back(note);
+  }
+  return out;
+}
+
+namespace detail {
+
+DesignResult design_at_radius(const DesignRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   detail::DesignProblem pb(request);
@@ -42,5 +61,7 @@ DesignResult design_kernel(const DesignRequest& request) {
                      elapsed()));
   return out;
 }
+
+}  // namespace detail
 
 }  // namespace sphdrp::design

@@ -35,6 +35,9 @@
 // Constraints: normalisation, smooth decay and zero slope at 0 (built into the spline);
 // consistency (small-k slope exactly 1 at the design q: the first moment sum_j o_jx w_jx = 1);
 // optional w >= 0 (sampled); optional max |Ghat| dx <= L (sampled Brillouin zone).
+// The radius: only the shells (distinct lattice distances r_j < R) enter, so a larger R that adds
+// no shell gives the same operator (no_new_shell_warning says so); --target-ppw P designs at one
+// radius per shell, smallest first, until the measured k*dx >= 2 pi / P (radius_search.cpp).
 // Every result is measured by the core library (deviating_point, deviating_point_all_directions
 // in the acoustic form for 2D/3D, max_symbol_norm) on the Kernel built from the file data.
 
@@ -42,6 +45,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sphdrp/common/progress.hpp"
 #include "sphdrp/dispersion/deviating_point.hpp"
@@ -89,6 +93,12 @@ struct DesignRequest {
   /// the resolution planner's error model with tol = E / (D k_max); the result's k*dx is the
   /// reach (fully_discrete_reach), not the deviating point.
   bool accumulated = false;
+  /// Choose the radius (--target-ppw P): design at the shell radii (shell_radii) up to
+  /// `max_radius`, smallest first, and keep the first design whose measured k*dx (robust
+  /// designs: the band's minimum) is >= 2 pi / P. `radius` and `q` are then not used (q = R/2
+  /// at each radius). P in (2, inf): PPW 2 is the Nyquist limit k dx = pi.
+  std::optional<double> target_ppw;
+  double max_radius = 6.0;  ///< cap of the radius search, in (1, 6] dx
   Algorithm algorithm = Algorithm::slsqp;
   int starts = 4;  ///< multi-start count (kstar, minimax)
   std::uint64_t seed = 1;
@@ -110,11 +120,46 @@ struct DesignResult {
   Kernel kernel;        ///< the kernel the file describes
   std::string status;   ///< optimiser status of the best run
   int evaluations = 0;  ///< objective evaluations over all runs
+  /// One line each, for the user (the CLI prints "design: warning: <line>", Python warns);
+  /// each is also one of file.notes.
+  std::vector<std::string> warnings;
 };
+
+/// The lattice shells a support radius holds. On a lattice only the distinct neighbour
+/// distances r_j < R enter a design (the D_j above), so every R in (last, next] gives the same
+/// lattice operator, and a design that depends on nothing else (no `robust_q`, no `nonneg`)
+/// gives the same k*dx for all of them.
+struct Shells {
+  int count = 0;            ///< distinct distances r_j < R
+  double last = 0.0;        ///< the largest of them (dx)
+  double next = 0.0;        ///< the smallest lattice distance >= R: any radius above it adds a shell
+  double equivalent = 0.0;  ///< shell_radius(last): the radius the search and the warning name
+};
+[[nodiscard]] Shells shells_within(const Lattice& lattice, double radius);
+
+/// The radius sphdrp uses for the shells up to distance r (a lattice distance): r + 0.1 dx (the
+/// default R = 3.1 over the shell at 3), or halfway to the next distance when that is within
+/// 0.12 dx, rounded to 1e-3 dx (which stays strictly between the two).
+[[nodiscard]] double shell_radius(const Lattice& lattice, double r);
+
+/// shell_radius of every lattice distance, smallest first, up to max_radius.
+[[nodiscard]] std::vector<double> shell_radii(const Lattice& lattice, double max_radius);
+
+/// The one line a design at `radius` warns with when a smaller radius holds the same shells
+/// (radius > shells_within(...).equivalent) and the design depends only on them (no `robust_q`,
+/// no `nonneg`); empty otherwise. It names the smaller radius and the next one that adds a shell.
+[[nodiscard]] std::string no_new_shell_warning(const DesignRequest& request);
+
+/// What the request's criterion means for a time-domain run (one line; a note of every
+/// target-PPW design and of every `abs` design).
+[[nodiscard]] std::string criterion_note(const DesignRequest& request);
 
 /// Runs the design. Throws sphdrp::invalid_input for a bad request and sphdrp::computation_error
 /// ("design: ...") when the optimiser ends infeasible (the message carries NLopt's status and the
 /// largest constraint violation) or a fully discrete design is unstable at its CFL number.
+/// With `target_ppw`: the radius search (file.radius_search records every radius tried; a radius
+/// whose design fails is recorded and skipped); when no radius up to `max_radius` reaches the
+/// target, invalid_input("target_ppw", ...) naming the best PPW reached and its radius.
 [[nodiscard]] DesignResult design_kernel(const DesignRequest& request);
 
 /// Measures a kernel the way design results are reported: k*dx (minimum over directions in

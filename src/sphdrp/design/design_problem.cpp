@@ -184,6 +184,16 @@ void validate(const DesignRequest& r) {
   if (r.accumulated && !r.integrator)
     throw invalid_input("accumulated", "only with `integrator` (a fully discrete design)");
   if (r.cfl && !r.integrator) throw invalid_input("cfl", "only with `integrator` (a fully discrete design)");
+  if (r.target_ppw) {
+    if (!std::isfinite(*r.target_ppw) || !(*r.target_ppw > 2.0))
+      throw invalid_input("target_ppw",
+                          fmt::format("{} must be finite and > 2 (points per wavelength 2 pi / (k dx); 2 is the "
+                                      "Nyquist limit k dx = pi)",
+                                      *r.target_ppw));
+    if (r.q) throw invalid_input("", "`target_ppw` excludes `q` (each radius R tried is designed at q = R/2)");
+  }
+  if (!std::isfinite(r.max_radius) || !(r.max_radius > 1.0) || !(r.max_radius <= 6.0))
+    throw invalid_input("max_radius", fmt::format("{} must be finite and in (1, 6] dx", r.max_radius));
   if (r.starts < 1 || r.starts > 1000) throw invalid_input("starts", fmt::format("{} must be in 1..1000", r.starts));
   if (r.max_evaluations < 10 || r.max_evaluations > 10000000)
     throw invalid_input("max_evaluations", fmt::format("{} must be in 10..1e7", r.max_evaluations));

@@ -62,7 +62,7 @@ Worst worst_case(const DesignProblem& pb, const std::vector<double>& p) {
 
 DesignResult measured_result(const DesignProblem& pb, const std::vector<double>& p, std::optional<double> eta) {
   const DesignRequest& req = pb.req;
-  DesignResult out{KernelFile{}, make_kernel_for(pb, p), {}, 0};
+  DesignResult out{KernelFile{}, make_kernel_for(pb, p), {}, 0, {}};
   KernelFile& f = out.file;
   const auto knots = pb.model->knots(p);
   f.name = out.kernel.name();

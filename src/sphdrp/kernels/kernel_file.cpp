@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/errors.hpp"
 #include "sphdrp/common/limits.hpp"
 #include "sphdrp/lattice/lattice.hpp"
@@ -213,6 +214,36 @@ KernelFile parse(const json& j, const std::string& origin) {
   f.provenance.tool = rd.string(prov, "provenance", "tool");
   f.provenance.elapsed_s = rd.number(prov, "provenance", "elapsed_s");
 
+  if (const json* notes = rd.optional_member(j, "notes"); notes != nullptr) {
+    if (!notes->is_array())
+      fail(origin, "notes", fmt::format("must be an array of strings, got {}", notes->type_name()));
+    for (std::size_t i = 0; i < notes->size(); ++i) {
+      if (!(*notes)[i].is_string()) fail(origin, fmt::format("notes[{}]", i), "must be a string");
+      f.notes.push_back((*notes)[i].get<std::string>());
+    }
+  }
+  if (const json* rs = rd.optional_member(j, "radius_search"); rs != nullptr) {
+    RadiusSearch s;
+    s.target_ppw = rd.number(*rs, "radius_search", "target_ppw");
+    s.target_kstar_dx = rd.number(*rs, "radius_search", "target_kstar_dx");
+    s.max_radius = rd.number(*rs, "radius_search", "max_radius");
+    const json& tried = rd.member(*rs, "radius_search", "tried");
+    if (!tried.is_array()) fail(origin, "radius_search.tried", "must be an array of objects");
+    for (std::size_t i = 0; i < tried.size(); ++i) {
+      const std::string at = fmt::format("radius_search.tried[{}]", i);
+      RadiusTrial t;
+      t.radius = rd.number(tried[i], at, "radius");
+      t.shells = static_cast<int>(rd.integer(tried[i], at, "shells"));
+      t.neighbours = static_cast<int>(rd.integer(tried[i], at, "neighbours"));
+      t.kstar_dx = rd.optional_number(tried[i], at, "kstar_dx");
+      if (const json* fl = rd.optional_member(tried[i], "failure"); fl != nullptr)
+        t.failure = rd.string(tried[i], at, "failure");
+      t.elapsed_s = rd.number(tried[i], at, "elapsed_s");
+      s.tried.push_back(std::move(t));
+    }
+    f.radius_search = std::move(s);
+  }
+
   // The shape's own checks (zero slope at 0, smooth decay at the support, positive integral).
   std::shared_ptr<SplineKernelShape> shape;
   try {
@@ -343,6 +374,27 @@ std::string to_json(const KernelFile& f) {
                      {"seed", f.provenance.seed},
                      {"tool", f.provenance.tool},
                      {"elapsed_s", f.provenance.elapsed_s}};
+  if (!f.notes.empty()) j["notes"] = f.notes;
+  if (f.radius_search) {
+    const RadiusSearch& s = *f.radius_search;
+    json tried = json::array();
+    for (const RadiusTrial& t : s.tried) {
+      json o;
+      o["radius"] = t.radius;
+      o["shells"] = t.shells;
+      o["neighbours"] = t.neighbours;
+      o["kstar_dx"] = t.kstar_dx ? json(*t.kstar_dx) : json(nullptr);
+      // PPW = 2 pi / k*dx, for the reader (null when the design failed or k*dx is 0).
+      o["ppw"] = t.kstar_dx && *t.kstar_dx > 0.0 ? json(2.0 * pi / *t.kstar_dx) : json(nullptr);
+      if (!t.failure.empty()) o["failure"] = t.failure;
+      o["elapsed_s"] = t.elapsed_s;
+      tried.push_back(o);
+    }
+    j["radius_search"] = {{"target_ppw", s.target_ppw},
+                          {"target_kstar_dx", s.target_kstar_dx},
+                          {"max_radius", s.max_radius},
+                          {"tried", tried}};
+  }
   return j.dump(2) + "\n";
 }
 

@@ -66,6 +66,25 @@ struct KernelProvenance {
   double elapsed_s = 0.0;
 };
 
+/// One support radius a target-PPW design tried (`sphdrp design --target-ppw`).
+struct RadiusTrial {
+  double radius = 0.0;             ///< support radius R, units of dx
+  int shells = 0;                  ///< distinct lattice distances inside R
+  int neighbours = 0;              ///< particles inside the support, the particle excluded
+  std::optional<double> kstar_dx;  ///< the design's measured k*dx (empty: the design failed)
+  std::string failure;             ///< why the design failed (empty when it did not)
+  double elapsed_s = 0.0;          ///< wall seconds of this design
+};
+
+/// The radius search of a target-PPW design: one lattice shell after the other, smallest first,
+/// until a design's k*dx >= target_kstar_dx = 2 pi / target_ppw; the last trial is the file's.
+struct RadiusSearch {
+  double target_ppw = 0.0;
+  double target_kstar_dx = 0.0;
+  double max_radius = 0.0;  ///< the cap of the search, units of dx
+  std::vector<RadiusTrial> tried;
+};
+
 /// The whole content of a kernel file.
 struct KernelFile {
   std::string name;
@@ -80,6 +99,10 @@ struct KernelFile {
   KernelObjective objective;
   KernelAchieved achieved;
   KernelProvenance provenance;
+  /// Notes for the reader (which criterion suits time-domain runs; a radius that adds no lattice
+  /// shell over a smaller one). Written only when not empty.
+  std::vector<std::string> notes;
+  std::optional<RadiusSearch> radius_search;  ///< target-PPW designs only
 };
 
 /// The format tag written to and required in every file.
