@@ -118,6 +118,24 @@ TEST(RadiusShells, ALargerRadiusWithoutANewShellDesignsTheSameAndSaysSo) {
   EXPECT_TRUE(StartsWith(design::no_new_shell_warning(large), "radius 4.5 adds no lattice shell over radius 4.1:"));
 }
 
+TEST(RadiusShells, OnTheSquareLatticeARadiusWithoutANewAxisHarmonicWarns) {
+  // R = 3.6 adds sqrt 10 over R = 3.1, but along x the neighbours still project onto 1, 2, 3:
+  // the axis symbol is a 3-harmonic sine series, bounded by the line design at R = 3.1.
+  design::DesignRequest r = test::line_request();
+  r.lattice = LatticeKind::square;
+  EXPECT_EQ(design::no_new_shell_warning(r), "");  // R = 3.1
+  r.radius = 3.6;
+  const std::string w = design::no_new_shell_warning(r);
+  EXPECT_TRUE(StartsWith(w,
+                         "radius 3.6 adds no axis harmonic over radius 3.1: along the x axis of the square lattice the "
+                         "symbol is a sine series of the harmonics 1..3 for every R in (3, 4], whatever the other "
+                         "shells, so k*dx cannot exceed what those harmonics reach on the line lattice (k*dx = 1.5385, "
+                         "PPW 4.084); the next radius that adds one is above 4 dx (e.g. 4.1)"))
+      << w;
+  r.radius = 3.262;  // a new shell, no new harmonic
+  EXPECT_TRUE(StartsWith(design::no_new_shell_warning(r), "radius 3.262 adds no axis harmonic over radius 3.1:"));
+}
+
 TEST(RadiusShells, TheCriterionNoteSaysWhichSuitsTimeDomainRuns) {
   design::DesignRequest r = test::line_request();
   EXPECT_TRUE(Contains(design::criterion_note(r), "for time-domain runs use criterion phase"));
@@ -177,6 +195,19 @@ TEST(RadiusSearch, AnUnreachableTargetNamesTheBestPpwAndItsRadius) {
                          "--target-ppw: 4 PPW (k*dx >= 1.5708) is not reached at any shell radius up to "
                          "--max-radius 2.5 dx (2 radii, abs 0.005 on the line lattice): the best is PPW "));
   EXPECT_TRUE(Contains(e.cli, "at radius 2.1 dx (4 neighbours)"));
+}
+
+TEST(RadiusSearch, OnTheSquareLatticeTheAxisHarmonicsBoundWhatNoDesignCanReach) {
+  // 4 PPW under abs 0.005 needs k*dx >= 1.5708; up to R = 3.9 the axis has 3 harmonics, whose
+  // best (the line design) is 1.5385: no square design is run, the target is refused.
+  design::DesignRequest r = rs_target(4.0);
+  r.lattice = LatticeKind::square;
+  r.max_radius = 3.9;
+  const test::Rejection e = invalid_input_of([&] { (void)design::design_kernel(r); });
+  EXPECT_EQ(e.parameter, "target_ppw");
+  EXPECT_EQ(e.cli,
+            "--target-ppw: 4 PPW (k*dx >= 1.5708) cannot be reached at any shell radius up to --max-radius 3.9 dx (abs "
+            "0.005 on the square lattice): the axis harmonics bound k*dx by 1.5385 (PPW 4.084)");
 }
 
 TEST(RadiusSearch, HostileTargetsAreRefusedByName) {

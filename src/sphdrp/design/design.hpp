@@ -145,9 +145,15 @@ struct Shells {
 /// shell_radius of every lattice distance, smallest first, up to max_radius.
 [[nodiscard]] std::vector<double> shell_radii(const Lattice& lattice, double max_radius);
 
-/// The one line a design at `radius` warns with when a smaller radius holds the same shells
-/// (radius > shells_within(...).equivalent) and the design depends only on them (no `robust_q`,
-/// no `nonneg`); empty otherwise. It names the smaller radius and the next one that adds a shell.
+/// The one line a design at `radius` warns with when a larger radius cannot improve on a smaller
+/// one (never with `robust_q`, whose band samples other supports); empty otherwise:
+///  - square and cubic lattices: along the x axis the symbol is a sine series of the harmonics
+///    m = 1 .. ceil(R) - 1 (the neighbours' x projections) whatever the other shells, so every R
+///    in (m, m + 1] is bounded by what those harmonics reach on the line (the line design's k*dx,
+///    named); it warns for R > m + 0.1 and names the next radius that adds a harmonic;
+///  - otherwise, without `nonneg` (which constrains the shape between the shells): a smaller
+///    radius holds the same shells (radius > shells_within(...).equivalent), hence the same
+///    lattice operator and k*dx; it names that radius and the next one that adds a shell.
 [[nodiscard]] std::string no_new_shell_warning(const DesignRequest& request);
 
 /// What the request's criterion means for a time-domain run (one line; a note of every

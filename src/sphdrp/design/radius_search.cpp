@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <optional>
 
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/errors.hpp"
@@ -38,6 +40,43 @@ double next_lattice_distance(const Lattice& lattice, double r) {
 // A radius as written in lines: shortest form of a value rounded to 1e-3 (shell_radius), up to
 // 4 significant digits for a lattice distance.
 std::string radius_text(double r) { return fmt::format("{:.4g}", r); }
+
+// Harmonics of the symbol along the x axis of the square and cubic lattices: the x projections
+// m of the neighbours are the integers 1 .. ceil(R) - 1, so Ghat(k e_x) dx = sum_m c_m sin(m k dx)
+// whatever the other shells, a consistent sine series of those harmonics. Its k*dx cannot
+// exceed the best such series, which the line lattice's design at R = m + 0.1 finds (its
+// variables are the c_m themselves); the design's k*dx, the minimum over directions, is at most
+// the axis value. 0 on the line (harmonics are its shells) and the hexagonal lattice.
+int axis_harmonics(const Lattice& lattice, double radius) {
+  if (lattice.kind() != LatticeKind::square && lattice.kind() != LatticeKind::cubic) return 0;
+  return static_cast<int>(std::ceil(radius)) - 1;
+}
+
+// The line design with `harmonics` harmonics, without the constraints that only lower it
+// (nonneg, max_symbol_norm: dropping them keeps it an upper bound); empty if it fails.
+std::optional<double> line_bound(const DesignRequest& request, int harmonics) {
+  DesignRequest line = request;
+  line.lattice = LatticeKind::line;
+  line.target_ppw.reset();
+  line.radius = harmonics + 0.1;
+  line.q.reset();
+  line.directions = 0;
+  line.nonneg = false;
+  line.max_symbol_norm.reset();
+  line.progress = {};
+  line.ticks = {};
+  try {
+    validate(line);
+    return detail::design_at_radius(line).file.achieved.kstar_dx;
+  } catch (const computation_error&) {
+    return std::nullopt;
+  }
+}
+
+// The slack on the line bound: the line design is a numerical optimum with the surrogate's 3 %
+// margin (within 0.3 % of the exact best 3-harmonic series under abs 0.005); a radius is skipped
+// only when even 1.02 times the bound is short of the target.
+constexpr double axis_bound_slack = 1.02;
 
 }  // namespace
 
@@ -69,8 +108,18 @@ Shells shells_within(const Lattice& lattice, double radius) {
 std::string no_new_shell_warning(const DesignRequest& r) {
   // robust_q samples the supports R (1 +- DELTA), nonneg the shape between the shells: then the
   // radius matters beyond the shells it holds.
-  if (r.target_ppw || r.robust_q || r.nonneg) return {};
+  if (r.target_ppw || r.robust_q) return {};
   const Lattice lattice(r.lattice);
+  if (const int m = axis_harmonics(lattice, r.radius); m > 0 && r.radius > m + 0.1 + 1e-9) {
+    const std::optional<double> b = line_bound(r, m);
+    return fmt::format(
+        "radius {} adds no axis harmonic over radius {}: along the x axis of the {} lattice the symbol is a sine "
+        "series of the harmonics 1..{} for every R in ({}, {}], whatever the other shells, so k*dx cannot exceed what "
+        "those harmonics reach on the line lattice{}; the next radius that adds one is above {} dx (e.g. {})",
+        r.radius, m + 0.1, lattice.name(), m, m, m + 1,
+        b ? fmt::format(" (k*dx = {:.4f}, PPW {:.3f})", *b, two_pi / *b) : std::string(), m + 1, m + 1.1);
+  }
+  if (r.nonneg) return {};  // nonneg constrains the shape between the shells too
   const Shells s = shells_within(lattice, r.radius);
   if (!(r.radius > s.equivalent + 1e-9)) return {};
   return fmt::format(
@@ -133,8 +182,9 @@ DesignResult design_for_target(const DesignRequest& request) {
   const std::string note = criterion_note(request);
   say("design: note: " + note);
 
-  double best_k = -1.0;
+  double best_k = -1.0, best_bound = -1.0;
   std::size_t best_i = 0;
+  std::map<int, std::optional<double>> bounds;  // axis harmonics -> the line design's k*dx
   for (std::size_t i = 0; i < radii.size(); ++i) {
     DesignRequest sub = request;
     sub.target_ppw.reset();
@@ -147,6 +197,23 @@ DesignResult design_for_target(const DesignRequest& request) {
     t.shells = sh.count;
     t.neighbours = static_cast<int>(lattice.neighbours(t.radius).size());
     const auto ti = std::chrono::steady_clock::now();
+    const std::string head = fmt::format("design: radius {}/{}: R = {} dx ({} shell{}, {} neighbours)", i + 1,
+                                         radii.size(), t.radius, t.shells, t.shells == 1 ? "" : "s", t.neighbours);
+    if (const int m = axis_harmonics(lattice, t.radius); m > 0 && !request.robust_q) {
+      if (!bounds.contains(m)) bounds[m] = line_bound(request, m);
+      if (const std::optional<double> b = bounds[m]; b && *b * axis_bound_slack < rec.target_kstar_dx) {
+        t.axis_bound_kstar_dx = *b;
+        t.skipped = fmt::format(
+            "along the x axis the symbol is a sine series of the harmonics 1..{} for every R in ({}, {}], and the line "
+            "lattice's design with them reaches k*dx = {:.4f} (PPW {:.3f}), short of the target",
+            m, m, m + 1, *b, two_pi / *b);
+        t.elapsed_s = std::round(since(ti) * 1000.0) / 1000.0;
+        rec.tried.push_back(t);
+        best_bound = std::max(best_bound, *b);
+        say(fmt::format("{}: skipped: {}", head, t.skipped));
+        continue;
+      }
+    }
     std::optional<DesignResult> res;
     try {
       validate(sub);
@@ -155,8 +222,6 @@ DesignResult design_for_target(const DesignRequest& request) {
       t.failure = e.what();
     }
     t.elapsed_s = std::round(since(ti) * 1000.0) / 1000.0;
-    const std::string head = fmt::format("design: radius {}/{}: R = {} dx ({} shell{}, {} neighbours)", i + 1,
-                                         radii.size(), t.radius, t.shells, t.shells == 1 ? "" : "s", t.neighbours);
     if (!res) {
       rec.tried.push_back(t);
       say(fmt::format("{}: the design failed ({}), {:.1f} s", head, t.failure, t.elapsed_s));
@@ -178,9 +243,14 @@ DesignResult design_for_target(const DesignRequest& request) {
     std::string previous = "it is the smallest shell radius";
     if (rec.tried.size() > 1) {
       const RadiusTrial& p = rec.tried[rec.tried.size() - 2];
-      previous = p.kstar_dx
-                     ? fmt::format("the previous shell radius {} dx reached PPW {:.3f}", p.radius, two_pi / *p.kstar_dx)
-                     : fmt::format("the design at the previous shell radius {} dx failed", p.radius);
+      if (p.kstar_dx)
+        previous = fmt::format("the previous shell radius {} dx reached PPW {:.3f}", p.radius, two_pi / *p.kstar_dx);
+      else if (p.axis_bound_kstar_dx)
+        previous = fmt::format(
+            "the previous shell radius {} dx cannot reach it (its axis harmonics bound k*dx by {:.4f}, PPW {:.3f})",
+            p.radius, *p.axis_bound_kstar_dx, two_pi / *p.axis_bound_kstar_dx);
+      else
+        previous = fmt::format("the design at the previous shell radius {} dx failed", p.radius);
     }
     const std::string chosen =
         fmt::format("radius {} dx chosen for {} PPW: {} neighbours ({} shell{}), {} = {:.4f} (PPW {:.3f}); {}",
@@ -192,6 +262,13 @@ DesignResult design_for_target(const DesignRequest& request) {
     res->file.provenance.elapsed_s = std::round(since(t0) * 1000.0) / 1000.0;
     return std::move(*res);
   }
+  if (best_k < 0.0 && best_bound > 0.0)
+    throw invalid_input(
+        "target_ppw",
+        fmt::format("{} PPW (k*dx >= {:.4f}) cannot be reached at any shell radius up to `max_radius` {} dx ({} on "
+                    "the {} lattice): the axis harmonics bound k*dx by {:.4f} (PPW {:.3f})",
+                    P, rec.target_kstar_dx, request.max_radius, criterion, lattice.name(), best_bound,
+                    two_pi / best_bound));
   if (best_k < 0.0)
     throw invalid_input("target_ppw", fmt::format("{}: no design succeeded at any shell radius up to `max_radius` {} "
                                                   "dx; the last failure: {}",

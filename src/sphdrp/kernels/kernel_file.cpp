@@ -238,6 +238,8 @@ KernelFile parse(const json& j, const std::string& origin) {
       t.kstar_dx = rd.optional_number(tried[i], at, "kstar_dx");
       if (const json* fl = rd.optional_member(tried[i], "failure"); fl != nullptr)
         t.failure = rd.string(tried[i], at, "failure");
+      t.axis_bound_kstar_dx = rd.optional_number(tried[i], at, "axis_bound_kstar_dx");
+      if (rd.optional_member(tried[i], "skipped") != nullptr) t.skipped = rd.string(tried[i], at, "skipped");
       t.elapsed_s = rd.number(tried[i], at, "elapsed_s");
       s.tried.push_back(std::move(t));
     }
@@ -379,16 +381,18 @@ std::string to_json(const KernelFile& f) {
     const RadiusSearch& s = *f.radius_search;
     json tried = json::array();
     for (const RadiusTrial& t : s.tried) {
-      json o;
-      o["radius"] = t.radius;
-      o["shells"] = t.shells;
-      o["neighbours"] = t.neighbours;
-      o["kstar_dx"] = t.kstar_dx ? json(*t.kstar_dx) : json(nullptr);
+      json e;
+      e["radius"] = t.radius;
+      e["shells"] = t.shells;
+      e["neighbours"] = t.neighbours;
+      e["kstar_dx"] = t.kstar_dx ? json(*t.kstar_dx) : json(nullptr);
       // PPW = 2 pi / k*dx, for the reader (null when the design failed or k*dx is 0).
-      o["ppw"] = t.kstar_dx && *t.kstar_dx > 0.0 ? json(2.0 * pi / *t.kstar_dx) : json(nullptr);
-      if (!t.failure.empty()) o["failure"] = t.failure;
-      o["elapsed_s"] = t.elapsed_s;
-      tried.push_back(o);
+      e["ppw"] = t.kstar_dx && *t.kstar_dx > 0.0 ? json(2.0 * pi / *t.kstar_dx) : json(nullptr);
+      if (!t.failure.empty()) e["failure"] = t.failure;
+      if (t.axis_bound_kstar_dx) e["axis_bound_kstar_dx"] = *t.axis_bound_kstar_dx;
+      if (!t.skipped.empty()) e["skipped"] = t.skipped;
+      e["elapsed_s"] = t.elapsed_s;
+      tried.push_back(e);
     }
     j["radius_search"] = {{"target_ppw", s.target_ppw},
                           {"target_kstar_dx", s.target_kstar_dx},

@@ -73,7 +73,11 @@ struct RadiusTrial {
   int neighbours = 0;              ///< particles inside the support, the particle excluded
   std::optional<double> kstar_dx;  ///< the design's measured k*dx (empty: the design failed)
   std::string failure;             ///< why the design failed (empty when it did not)
-  double elapsed_s = 0.0;          ///< wall seconds of this design
+  /// Not designed (square, cubic): the line design with the same axis harmonics, an upper bound
+  /// of k*dx, is short of the target; `skipped` says so.
+  std::optional<double> axis_bound_kstar_dx;
+  std::string skipped;
+  double elapsed_s = 0.0;  ///< wall seconds of this design
 };
 
 /// The radius search of a target-PPW design: one lattice shell after the other, smallest first,
