@@ -49,13 +49,12 @@ const FieldTable<DesignOptions>& design_fields() {
         [](auto& r) -> auto& { return r.q; });
     add(
         {.name = "target_ppw",
-         .help = "choose the radius: design at one radius per lattice shell (R = shell distance + 0.1 dx), smallest "
-                 "first, up to `max_radius`, and keep the first design whose measured k*dx >= 2 pi / P (P points per "
-                 "wavelength); q = R/2 at each. Every radius tried, its neighbours and k*dx are in the file's "
-                 "radius_search; a target no radius reaches exits 2 naming the best PPW and its radius",
+         .help = "choose the radius: one design per lattice shell (R = shell distance + 0.1 dx, q = R/2), smallest "
+                 "first, up to `max_radius`, until the measured k*dx >= 2 pi / P; each radius tried is in the file's "
+                 "radius_search",
          .range = "finite and > 2 (2 is the Nyquist limit)",
          .excludes = {"radius", "q"},
-         .default_note = "off: the design is at `radius`"},
+         .default_note = "off (the design is at `radius`)"},
         [](auto& r) -> auto& { return r.target_ppw; });
     add(
         {.name = "max_radius",
