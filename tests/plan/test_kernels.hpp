@@ -20,6 +20,7 @@ class RestrictedCubic : public KernelShape {
   bool supports_dim(int d) const override { return dims_.count(d) > 0; }
   double w(double q, int d) const override { return cubic_.w(q, d); }
   double dwdq(double q, int d) const override { return cubic_.dwdq(q, d); }
+  double d2wdq2(double q, int d) const override { return cubic_.d2wdq2(q, d); }
   double sigma(int d) const override { return cubic_.shape().sigma(d); }
   std::string sigma_text(int d) const override { return cubic_.sigma_text(d); }
   std::string source() const override { return "test"; }
@@ -42,6 +43,7 @@ class FailingKernel : public KernelShape {
     if (memory_) throw std::bad_alloc();
     throw computation_error("failing kernel: no convergence");
   }
+  double d2wdq2(double q, int dim) const override { return dwdq(q, dim); }  // fails the same way
   double sigma(int) const override { return 1.0; }
   std::string sigma_text(int) const override { return "1"; }
   std::string source() const override { return "test"; }
