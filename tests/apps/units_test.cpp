@@ -43,6 +43,14 @@ const std::map<std::string, std::string>& unit_examples() {
       {"plan",
        "plan --fmax 1000 --distance 17 --max-phase-error 0.1 --kernels cubic --q 1.02 --integrators leapfrog "
        "--cfl-fractions 0.5"},
+      {"resolve",
+       "resolve --kernel wendland_c2 --hdx 1.3 --correction first-moment --frequency 2000 --wavelengths 20 "
+       "--phase-error-percent 1"},
+      {"rank", "rank --kernels cubic,wendland_c2 --q-min 1 --q-max 1.2 --q-step 0.1 --no-all-directions --quiet"},
+      {"converge", "converge --q 1.02,2.02 --dx 0.06,0.045 --length 0.6 --height 0.12 --quiet"},
+      {"wcsph", "wcsph --kernel cubic --q 1.3 --lattice square --background-pressure 1 --kdx 0.5,1.5"},
+      {"kernels conventions", "kernels conventions"},
+      {"kernels convert", "kernels convert --kernel wendland_c2 --q 1.3 --dim 2"},
   };
   return m;
 }
@@ -119,7 +127,8 @@ TEST(Units, EverySubcommandHasAnExampleHere) {
   };
   subcommands("--help", "");
   subcommands("kernels --help", "kernels ");
-  std::set<std::string> covered = {"duct", "paper", "design", "kernels list"};  // files: tests below
+  std::set<std::string> covered = {"duct", "paper", "design", "kernels list",
+                                   "kernels export"};  // files (export: code, not a document): tests below
   for (const auto& [name, args] : unit_examples()) covered.insert(args.substr(0, args.find(" --")));
   for (const auto& name : listed) {
     if (name == "kernels") continue;  // its subcommands are listed on their own
