@@ -110,7 +110,9 @@ void refuse_input_as_output(const Given& given, const std::string& out) {
 
 void print_warnings(const std::string& command, const std::vector<std::string>& warnings) {
   if (!warnings.empty()) end_progress_line();
-  for (const std::string& w : warnings) std::fputs(fmt::format("{}: warning: {}\n", command, w).c_str(), stderr);
+  // A warning names parameters in backticks (`width`); spelled here as the options (--width).
+  for (const std::string& w : warnings)
+    std::fputs(fmt::format("{}: warning: {}\n", command, spell_references(w, Spelling::cli)).c_str(), stderr);
 }
 
 std::string conventions_help() {

@@ -281,7 +281,7 @@ rank = _define(
     "neighbours, band_q_min, band_q_max, note), ``curves`` (every sweep: kernel, criterion, q, kstar_dx, "
     "neighbours) and ``metadata``.", _document,
     ">>> import sphdrp\n>>> r = sphdrp.rank(kernels=['cubic'], criteria=['abs'], q_min=1.0, q_max=1.1, q_step=0.05,\n"
-    "...                 all_directions=False)\n>>> r['ranking']['kernel'].tolist(), r.units['kstar_dx']\n(['cubic'], '1')",
+    "...                 all_directions=False)\n>>> list(r['ranking']['kernel']), r.units['kstar_dx']\n(['cubic'], '1')",
     python_defaults={"quiet": True})
 paper = _define(
     "paper", "paper",
@@ -329,7 +329,7 @@ converge = _define(
     "wall_s), the fields (kernel, integrator, cfl, probe, complete, interrupted, runs_completed, ...), "
     "``crossings`` (two or more q) and ``metadata`` (with the units).", _document,
     ">>> import sphdrp\n>>> c = sphdrp.converge(q=[1.02], dx=[0.06, 0.03], length=1.2, height=0.18)\n"
-    ">>> c['levels']['dx'].tolist(), c.units['measured_error']\n([0.06, 0.03], '1')",
+    ">>> c['levels']['dx'].tolist(), c.units['measured_error']\n([0.06, 0.03], '1 (relative L2)')",
     python_defaults={"quiet": True})
 
 kernels.summary = "``sphdrp kernels list``: the built-in kernels (support factor, normalisation, source)."

@@ -28,10 +28,11 @@
 #include "sphdrp/api/output.hpp"
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
-#include "sphdrp/api/resolve.hpp"
 #include "sphdrp/api/rank.hpp"
+#include "sphdrp/api/resolve.hpp"
 #include "sphdrp/api/stability.hpp"
 #include "sphdrp/api/wcsph.hpp"
+#include "sphdrp/common/errors.hpp"
 #include "sphdrp/common/progress.hpp"
 #include "sphdrp/common/quantities.hpp"
 #include "sphdrp/design/design.hpp"
@@ -54,8 +55,9 @@ std::string provenance(const std::string& python_name) { return "python: sphdrp.
 /// sphdrp function (stacklevel 4: past _api.py's single(), _swept_call() and the function
 /// itself; every call goes through all three). A filter that turns them into errors raises.
 void warn(const std::vector<std::string>& warnings) {
-  for (const std::string& w : warnings)
-    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 4) != 0) throw py::error_already_set();
+  for (const std::string& w : warnings)  // parameters named in backticks: the keyword's own name
+    if (PyErr_WarnEx(PyExc_UserWarning, spell_references(w, Spelling::python).c_str(), 4) != 0)
+      throw py::error_already_set();
 }
 
 /// Progress of a long run with quiet=False: plain lines on stderr (every 5 % or 2 s, whichever

@@ -134,8 +134,8 @@ TEST(ConvergeApi, RowsInOrderWithTheDuctsOwnErrors) {
     EXPECT_TRUE(cr["measured"].is_null());
   }
   // Units in the metadata.
-  EXPECT_EQ(doc.metadata["units"]["dx"], "m");
-  EXPECT_EQ(doc.metadata["units"]["wall_s"], "s");
+  EXPECT_EQ(doc.units["dx"], "m");
+  EXPECT_EQ(doc.units["wall_s"], "s");
 }
 
 TEST(ConvergeApi, LevelsFromDxMaxAndRatio) {

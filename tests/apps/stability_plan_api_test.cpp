@@ -157,7 +157,7 @@ TEST(PlanApi, TheDomainIsNamedFirstGivenOrDefaulted) {
                          "# domain: 17 m (length not given: the distance) x 0.3 m (width not given: the paper's "
                          "0.3 m duct), mirror walls across\n"));
   ASSERT_EQ(fallback.warnings.size(), 1u);
-  EXPECT_NE(fallback.warnings[0].find("give --width"), std::string::npos);
+  EXPECT_NE(fallback.warnings[0].find("give `width`"), std::string::npos);
   req.width = 1.5;
   req.length = 20.0;
   const Document given = plan(req, "test");

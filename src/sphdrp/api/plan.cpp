@@ -344,7 +344,7 @@ Document plan(const PlanRequest& req, const std::string& command_line) {
                                         {"predicted_wall_s", "s"}}}}));
   if (!defaulted.empty())
     add_warning(doc,
-                fmt::format("domain {}: give --width{} for your geometry", domain, dim >= 3 ? " and --depth" : ""));
+                fmt::format("domain {}: give `width`{} for your geometry", domain, dim >= 3 ? " and `depth`" : ""));
   const auto& p = r.problem;
   doc.fields = Json{{"fmax", p.fmax},
                     {"c0", p.c0},

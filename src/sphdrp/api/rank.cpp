@@ -366,7 +366,7 @@ const FieldTable<RankRequest>& rank_fields() {
         correction_option(), [](auto& r) -> auto& { return r.correction; });
     add(
         {.name = "all_directions",
-         .help = "the minimum of k*dx over all wave directions at every q (--no-all-directions: along x only)",
+         .help = "the minimum of k*dx over all wave directions at every q (off: along x only)",
          .range = "a flag",
          .default_note = "on",
          .negated = true},

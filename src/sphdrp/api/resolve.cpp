@@ -333,12 +333,12 @@ Document resolve(const ResolveRequest& req, const std::string& command_line) {
           pr.max_amplitude_error ? " and the amplitude target" : "");
     std::string fix;
     if (r.correction == Correction::none && a.floor_error >= pr.max_phase_error) {
-      fix = "fix: --correction first-moment (s = 1)";
+      fix = "fix: `correction` first-moment (s = 1)";
       const std::optional<double> q1 =
           plan::unit_first_moment_q(resolve_kernel(op.kernel.empty() ? "cubic" : op.kernel), r.lattice, r.direction, q);
-      if (q1) fix += fmt::format(", or --q {:.4f}, where the first moment is 1", *q1);
+      if (q1) fix += fmt::format(", or `q` {:.4f}, where the first moment is 1", *q1);
     } else if (pr.rule == plan::StepRule::dt) {
-      fix = "fix: a smaller --dt";
+      fix = "fix: a smaller `dt`";
     } else {
       fix = "fix: a smaller time step, or another kernel or q";
     }
