@@ -99,9 +99,11 @@ TEST(ProgressCli, DuctWritesStepsSimulatedTimeAndRates) {
 }
 
 TEST(ProgressCli, TheDefaultKeepsAQuickRunSilent) {
-  // Without SPHDRP_PROGRESS_SECONDS nothing comes before 2 s: the same sweep prints no line.
+  // Without SPHDRP_PROGRESS_SECONDS nothing comes before 2 s: a sweep of 0.07 s on an idle core
+  // (30x below the default, so a loaded machine does not make it print) prints no line.
+  const char* quick_sweep = "sweep --kernel cubic --all-directions --q-min 0.8 --q-max 3 --q-step 0.01 --threads 1";
   const CliRun r =
-      sphdrp::test::run_shell("env -u SPHDRP_PROGRESS_SECONDS '" + std::string(SPHDRP_CLI) + "' " + long_sweep);
+      sphdrp::test::run_shell("env -u SPHDRP_PROGRESS_SECONDS '" + std::string(SPHDRP_CLI) + "' " + quick_sweep);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
 }
