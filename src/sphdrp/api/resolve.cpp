@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sphdrp/api/kernel_export.hpp"
 #include "sphdrp/common/constants.hpp"
 #include "sphdrp/common/errors.hpp"
 #include "sphdrp/common/limits.hpp"
@@ -30,30 +31,6 @@ void positive(const char* name, const std::optional<double>& v) {
   if (v) require_finite_positive(name, *v);
 }
 
-// The support of a built-in kernel in another code's h: PySPH's radius_scale, DualSPHysics's
-// kernel factor (both read from the codes' sources: pysph/base/kernels.py, FunSphKernel.h).
-struct CodeKernel {
-  const char* sphdrp;
-  const char* pysph;  ///< class name, or nullptr
-  double pysph_radius_scale;
-  const char* dualsphysics;  ///< kernel name, or nullptr
-};
-constexpr CodeKernel code_kernels[] = {
-    {"cubic", "CubicSpline", 2.0, "Cubic"},
-    {"quintic", "QuinticSpline", 3.0, nullptr},
-    {"wendland_c2", "WendlandQuintic", 2.0, "Wendland"},
-    {"wendland_c4", "WendlandQuinticC4", 2.0, nullptr},
-    {"wendland_c6", "WendlandQuinticC6", 2.0, nullptr},
-    {"gaussian", "Gaussian", 3.0, nullptr},
-};
-constexpr double dualsphysics_support = 2.0;  // GetKernelCubic_Factor, GetKernelWendland_Factor
-
-const CodeKernel* code_kernel(const std::string& name) {
-  for (const auto& k : code_kernels)
-    if (name == k.sphdrp) return &k;
-  return nullptr;
-}
-
 // What q = h/dx and the rule's h mean for this request.
 struct HConvention {
   double q = 0.0;          ///< sphdrp's
@@ -73,30 +50,31 @@ HConvention h_convention(const ResolveRequest& req, int dim) {
     }
     return c;  // a kernel file without q: its design q (set by the caller)
   }
-  const CodeKernel* ck = code_kernel(kernel);
-  const double kappa = builtin_kernel(ck ? kernel : "cubic").support_factor();
+  // The other codes' conventions have one home: kernel_convert (api/kernel_export.hpp, the
+  // table of `sphdrp kernels conventions`), which refuses what they cannot mean (coefh in 1D).
+  KernelConvertRequest cr;
+  cr.kernel = kernel;
+  cr.dim = dim;
+  cr.hdx = req.hdx;
+  cr.coefh = req.coefh;
+  const KernelConversion kc = kernel_convert(cr);
+  c.q = kc.q;
   if (req.hdx) {
-    if (!ck || !ck->pysph)
-      throw invalid_input("hdx", fmt::format("has no PySPH counterpart for kernel '{}'; valid with cubic, quintic, "
-                                             "wendland_c2, wendland_c4, wendland_c6, gaussian",
-                                             kernel));
     c.name = "pysph";
     c.h_over_dx = *req.hdx;
-    c.q = *req.hdx * ck->pysph_radius_scale / kappa;
-    c.text =
-        fmt::format("PySPH {}: h = hdx dx = {} dx, support {} h; sphdrp {}: support {} h, so q = hdx x {} / {} = {}",
-                    ck->pysph, *req.hdx, ck->pysph_radius_scale, kernel, kappa, ck->pysph_radius_scale, kappa, c.q);
+    c.text = fmt::format("PySPH {}: h = hdx dx = {} dx, support radius_scale h = {} h; sphdrp: q = h/dx = {}",
+                         kc.pysph_class.empty() ? "(an exported class)" : kc.pysph_class, *req.hdx,
+                         kc.pysph_radius_scale, c.q);
   } else {
-    if (!ck || !ck->dualsphysics)
-      throw invalid_input("coefh", fmt::format("has no DualSPHysics counterpart for kernel '{}'; valid with cubic, "
-                                               "wendland_c2",
-                                               kernel));
     c.name = "dualsphysics";
     c.h_over_dx = *req.coefh * std::sqrt(static_cast<double>(dim));
-    c.q = c.h_over_dx * dualsphysics_support / kappa;
-    c.text =
-        fmt::format("DualSPHysics {}: h = coefh sqrt({}) dp = {} dx, support {} h; sphdrp {}: support {} h, so q = {}",
-                    ck->dualsphysics, dim, c.h_over_dx, dualsphysics_support, kernel, kappa, c.q);
+    c.text = fmt::format("DualSPHysics {}: h = coefh sqrt({}) dp = {} dx; sphdrp: q = h/dx = {}{}",
+                         kc.dualsphysics_kernel.empty() ? "(no such kernel there)" : kc.dualsphysics_kernel, dim,
+                         c.h_over_dx, c.q,
+                         kc.kappa != 2.0 ? fmt::format(" (its neighbour search reaches 2h; this kernel's support is "
+                                                       "{} h)",
+                                                       kc.kappa)
+                                         : "");
   }
   require_q(req.hdx ? "hdx" : "coefh", c.q);
   return c;
@@ -375,8 +353,8 @@ const FieldTable<ResolveRequest>& resolve_fields() {
         "(rad, degrees or percent of a cycle), the points per wavelength, dx and dt that meet it, with the "
         "stability margin, the limiting mechanism and warnings (lag/lead cancellation near C_max, a kernel that "
         "cannot meet the error at any dx). h conventions: `q` is sphdrp's h/dx (support kappa h); `hdx` PySPH's "
-        "(q = hdx radius_scale / kappa); `coefh` DualSPHysics's (h = coefh sqrt(d) dp, support 2h: q = 2 coefh "
-        "sqrt(d) / kappa); for the built-in kernels the codes' h is sphdrp's. JSON keys ppw, dx, dt, cfl, cfl_max, "
+        "(h = hdx dx, so q = hdx); `coefh` DualSPHysics's (h = coefh sqrt(d) dp, so q = coefh sqrt(d)); the codes' h "
+        "is sphdrp's (`sphdrp kernels conventions`). JSON keys ppw, dx, dt, cfl, cfl_max, "
         "stability_margin, limiter, phase_error, particle_density, neighbour_density, cancellation, window",
         {}};
     auto add = [&](FieldInfo info, auto member) { t.fields.push_back(bind<R>(std::move(info), member)); };
@@ -391,16 +369,15 @@ const FieldTable<ResolveRequest>& resolve_fields() {
         [](auto& r) -> auto& { return r.op.q; });
     add(
         {.name = "hdx",
-         .help = "PySPH's h = hdx dx (support radius_scale h); converted to q = hdx radius_scale / kappa (1:1 for "
-                 "the built-in kernels)",
+         .help = "PySPH's h = hdx dx (support radius_scale h, radius_scale = kappa); q = hdx",
          .range = "> 0",
          .excludes = {"q", "coefh"},
          .default_note = "none"},
         [](auto& r) -> auto& { return r.hdx; });
     add(
         {.name = "coefh",
-         .help = "DualSPHysics's h = coefh sqrt(d) dp (support 2h; cubic, wendland_c2); converted to q = 2 coefh "
-                 "sqrt(d) / kappa",
+         .help =
+             "DualSPHysics's h = coefh sqrt(d) dp (2D, 3D; its cubic and Wendland kernels reach 2h); q = coefh sqrt(d)",
          .range = "> 0",
          .excludes = {"q", "hdx"},
          .default_note = "none"},
