@@ -26,8 +26,8 @@
 #include "sphdrp/api/kernel_export.hpp"
 #include "sphdrp/api/paper.hpp"
 #include "sphdrp/api/plan.hpp"
-#include "sphdrp/api/resolve.hpp"
 #include "sphdrp/api/rank.hpp"
+#include "sphdrp/api/resolve.hpp"
 #include "sphdrp/api/stability.hpp"
 #include "sphdrp/api/wcsph.hpp"
 
