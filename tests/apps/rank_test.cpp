@@ -103,10 +103,12 @@ TEST(RankCli, MinNeighboursLeavesOutTheQBelow) {
     // The band never reaches a q with fewer neighbours.
   }
   EXPECT_EQ((*r)["kstar_dx"].get<double>(), best);
-  for (const auto& p : sw["points"])
+  for (const auto& p : sw["points"]) {
     if (p["q"].get<double>() >= (*r)["band_q_min"].get<double>() &&
-        p["q"].get<double>() <= (*r)["band_q_max"].get<double>())
+        p["q"].get<double>() <= (*r)["band_q_max"].get<double>()) {
       EXPECT_GE(p["neighbours"].get<int>(), floor) << p["q"];
+    }
+  }
   // Above every q's count: no admissible q, the row says so.
   const json none =
       rank_json_of("--lattice square --kernels cubic --criteria abs --min-neighbours 100000 " + rank_range);
@@ -131,10 +133,16 @@ TEST(RankCli, BandHoldsTheBestAndEndsBelowIt) {
     const auto& pts = sw["points"];
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const double qi = pts[i]["q"].get<double>(), ki = pts[i]["kstar_dx"].get<double>();
-      if (qi >= lo && qi <= hi) EXPECT_GE(ki, (1.0 - band / 100.0) * k) << qi;
+      if (qi >= lo && qi <= hi) {
+        EXPECT_GE(ki, (1.0 - band / 100.0) * k) << qi;
+      }
       // The first point outside the band on either side is below it (or the range ends).
-      if (i + 1 < pts.size() && pts[i + 1]["q"].get<double>() == lo) EXPECT_LT(ki, (1.0 - band / 100.0) * k);
-      if (i > 0 && pts[i - 1]["q"].get<double>() == hi) EXPECT_LT(ki, (1.0 - band / 100.0) * k);
+      if (i + 1 < pts.size() && pts[i + 1]["q"].get<double>() == lo) {
+        EXPECT_LT(ki, (1.0 - band / 100.0) * k);
+      }
+      if (i > 0 && pts[i - 1]["q"].get<double>() == hi) {
+        EXPECT_LT(ki, (1.0 - band / 100.0) * k);
+      }
     }
   }
 }
