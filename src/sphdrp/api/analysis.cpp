@@ -36,6 +36,8 @@ std::string form_text(SymbolForm f) {
                                       : "acoustic (kbar = |Ghat(k)|, omega = c0 |Ghat| of Eqs. 11-13)";
 }
 
+}  // namespace
+
 std::string criterion_text(Criterion c, double tol) {
   switch (c) {
     case Criterion::abs:
@@ -47,8 +49,6 @@ std::string criterion_text(Criterion c, double tol) {
   }
   return "";
 }
-
-}  // namespace
 
 Lattice resolve_lattice(std::optional<int> dim, const std::optional<std::string>& lattice) {
   if (dim && (*dim < 1 || *dim > 3)) throw invalid_input("dim", fmt::format("{} is outside 1..3", *dim));

@@ -87,6 +87,10 @@ void check_exclusions(const OperatorRequest& req);
 /// "integrator" and "cfl" (C = c0 dt/dx); null for a built-in kernel.
 [[nodiscard]] Json design_json(const Kernel& kernel, const std::string& file);
 
+/// The criterion in words with its tolerance ("phase: |kbar/k - 1| <= 0.001"), as the metadata
+/// of kstar, sweep and rank states it.
+[[nodiscard]] std::string criterion_text(Criterion c, double tol);
+
 /// Records a kernel file's design in the document's metadata "design" (when not null) and adds
 /// the warnings (add_warning).
 void add_design(Document& doc, const Json& design, const std::vector<std::string>& warnings);

@@ -169,18 +169,6 @@ RankEntry best_of(const std::vector<SweepPoint>& pts, const RankRequest& req, co
   return e;
 }
 
-std::string criterion_words(Criterion c, double tol) {
-  switch (c) {
-    case Criterion::abs:
-      return fmt::format("abs: |kbar dx - k dx| <= {}", tol);
-    case Criterion::phase:
-      return fmt::format("phase: |kbar/k - 1| <= {}", tol);
-    case Criterion::group:
-      return fmt::format("group: |d kbar/dk - 1| <= {}", tol);
-  }
-  return "";
-}
-
 }  // namespace
 
 Document rank(const RankRequest& req, const std::string& command_line) {
@@ -248,7 +236,7 @@ Document rank(const RankRequest& req, const std::string& command_line) {
 
   Document doc;
   Json criteria_words = Json::object();
-  for (const std::string& c : req.criteria) criteria_words[c] = criterion_words(parse_criterion(c), req.tol);
+  for (const std::string& c : req.criteria) criteria_words[c] = criterion_text(parse_criterion(c), req.tol);
   doc.metadata = metadata_json(
       command_line,
       Json{{"form", req.form == "acoustic" ? "acoustic (kbar = |Ghat(k)|, omega = c0 |Ghat| of Eqs. 11-13)"
