@@ -127,8 +127,9 @@ TEST(Units, EverySubcommandHasAnExampleHere) {
   };
   subcommands("--help", "");
   subcommands("kernels --help", "kernels ");
-  std::set<std::string> covered = {"duct", "paper", "design", "kernels list",
-                                   "kernels export"};  // files (export: code, not a document): tests below
+  std::set<std::string> covered = {
+      "duct", "paper", "design", "kernels list",
+      "kernels export"};  // duct, paper, design: their files, tests below; export writes code, not a document
   for (const auto& [name, args] : unit_examples()) covered.insert(args.substr(0, args.find(" --")));
   for (const auto& name : listed) {
     if (name == "kernels") continue;  // its subcommands are listed on their own
